@@ -1,0 +1,1 @@
+//! Host-side vortex-lattice solver (work in progress; see issue 5).

@@ -1,0 +1,2 @@
+//! Calibration-rig curve fitting for wigbench (work in progress; see issue 3).
+#![forbid(unsafe_code)]

@@ -1,0 +1,1 @@
+//! aero core: see the module docs of its submodules (work in progress).

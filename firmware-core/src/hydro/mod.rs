@@ -1,0 +1,1 @@
+//! hydro core: see the module docs of its submodules (work in progress).

@@ -1,0 +1,35 @@
+//! # firmware-core
+//!
+//! The no_std, heap-free heart of wigbench: the same code runs on a microcontroller on the
+//! model and inside the host tools.
+//!
+//! * [`wire`]: zero-copy views and `Repr`s of every telemetry frame format (smoltcp style).
+//! * [`stream`]: streaming framers, fed any chunk of bytes, yielding frames, with counters.
+//! * [`sample`]: the one SI-unit record every decoder maps to.
+//! * [`calibration`]: thrust from mechanical RPM (evaluation only; fitting lives in `calib`)
+//!   and the drag estimate `drag = total thrust / Mfactor`.
+//! * [`hydro`], [`aero`], [`stability`]: the physics cores.
+//! * [`units`] and [`checksum`]: the single home for unit conversions and checksums.
+//!
+//! ## Contracts
+//! * No heap, no IO: every function takes bytes or slices; capacity problems come back as values.
+//! * No panics on input: accessors are bounds-checked by `new_checked`, arithmetic on input
+//!   values is checked or saturating.
+//! * Maths is called by path (`libm::sqrt`), never as `x.sqrt()`, so the results are the same
+//!   with and without std in the build.
+#![no_std]
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+#[cfg(test)]
+extern crate std;
+
+pub mod aero;
+pub mod calibration;
+pub mod checksum;
+pub mod hydro;
+pub mod sample;
+pub mod stability;
+pub mod stream;
+pub mod units;
+pub mod wire;

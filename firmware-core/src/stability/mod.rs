@@ -1,0 +1,1 @@
+//! stability core: see the module docs of its submodules (work in progress).

@@ -1,0 +1,1 @@
+//! fdr streaming framer (work in progress).

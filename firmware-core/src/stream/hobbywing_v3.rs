@@ -1,0 +1,1 @@
+//! hobbywing_v3 streaming framer (work in progress).

@@ -1,0 +1,1 @@
+//! hobbywing_v4 streaming framer (work in progress).

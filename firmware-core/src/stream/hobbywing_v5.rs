@@ -1,0 +1,1 @@
+//! hobbywing_v5 streaming framer (work in progress).

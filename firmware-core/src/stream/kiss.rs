@@ -1,0 +1,1 @@
+//! kiss streaming framer (work in progress).

@@ -1,0 +1,1 @@
+//! nmea streaming framer (work in progress).

@@ -1,0 +1,1 @@
+//! vector streaming framer (work in progress).

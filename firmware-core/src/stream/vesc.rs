@@ -1,0 +1,1 @@
+//! vesc streaming framer (work in progress).

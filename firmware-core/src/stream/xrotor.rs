@@ -1,0 +1,1 @@
+//! xrotor streaming framer (work in progress).

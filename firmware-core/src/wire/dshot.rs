@@ -1,0 +1,1 @@
+//! dshot wire format (work in progress).

@@ -1,0 +1,1 @@
+//! fdr wire format (work in progress).

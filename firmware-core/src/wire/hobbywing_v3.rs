@@ -1,0 +1,1 @@
+//! hobbywing_v3 wire format (work in progress).

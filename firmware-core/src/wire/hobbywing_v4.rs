@@ -1,0 +1,1 @@
+//! hobbywing_v4 wire format (work in progress).

@@ -1,0 +1,1 @@
+//! hobbywing_v5 wire format (work in progress).

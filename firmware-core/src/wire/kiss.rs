@@ -1,0 +1,1 @@
+//! kiss wire format (work in progress).

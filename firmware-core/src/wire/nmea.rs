@@ -1,0 +1,1 @@
+//! nmea wire format (work in progress).

@@ -1,0 +1,1 @@
+//! vector wire format (work in progress).

@@ -1,0 +1,1 @@
+//! vesc wire format (work in progress).

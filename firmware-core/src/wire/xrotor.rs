@@ -1,0 +1,1 @@
+//! xrotor wire format (work in progress).

@@ -1,0 +1,1 @@
+//! hydro (work in progress).

@@ -1,0 +1,1 @@
+//! input (work in progress).

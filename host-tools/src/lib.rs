@@ -1,0 +1,16 @@
+//! wigbench host library: everything the `wigbench` binary does lives here (ripgrep style);
+//! the binary only parses flags, builds these objects and reports errors.
+//!
+//! Errors are typed (`thiserror`) and name the file and the line or byte offset at fault.
+#![forbid(unsafe_code)]
+
+pub mod decode;
+pub mod hydro;
+pub mod ingest;
+pub mod input;
+pub mod plot;
+pub mod recording;
+pub mod replay;
+pub mod stability;
+pub mod validate;
+pub mod vehicle;

@@ -1,0 +1,59 @@
+//! `wigbench`: the command-line shell over the wigbench libraries.
+//!
+//! This binary only parses flags (clap), builds library objects and reports errors; one module
+//! per subcommand in `commands/`. Exit codes: 0 success, 2 bad input or usage (the message names
+//! the file and the offset or line), never a panic on input.
+#![forbid(unsafe_code)]
+
+use clap::{Parser, Subcommand};
+
+mod commands;
+
+/// Test-bench toolchain for wing-in-ground-effect and planing-boat models.
+#[derive(Parser)]
+#[command(name = "wigbench", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Decode raw telemetry captures into samples (CSV or JSON lines).
+    Decode(commands::decode::Args),
+    /// Replay recorded logs: samples -> thrust -> drag -> steady segments, to MCAP and CSV.
+    Replay(commands::replay::Args),
+    /// Live ingest from serial ports on the bench.
+    Ingest(commands::ingest::Args),
+    /// List serial ports.
+    Ports(commands::ports::Args),
+    /// Calibration-rig curve fitting.
+    Calib(commands::calib::Args),
+    /// Planing-hull (Savitsky) predictions.
+    Hydro(commands::hydro::Args),
+    /// Compare measured drag with the prediction.
+    Validate(commands::validate::Args),
+    /// Vortex-lattice aerodynamics of the wing in ground effect.
+    Aero(commands::aero::Args),
+    /// Longitudinal stability: Routh-Hurwitz, modes, static margin.
+    Stability(commands::stability::Args),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Decode(a) => commands::decode::run(a),
+        Command::Replay(a) => commands::replay::run(a),
+        Command::Ingest(a) => commands::ingest::run(a),
+        Command::Ports(a) => commands::ports::run(a),
+        Command::Calib(a) => commands::calib::run(a),
+        Command::Hydro(a) => commands::hydro::run(a),
+        Command::Validate(a) => commands::validate::run(a),
+        Command::Aero(a) => commands::aero::run(a),
+        Command::Stability(a) => commands::stability::run(a),
+    };
+    if let Err(e) = result {
+        eprintln!("wigbench: error: {e:#}");
+        std::process::exit(2);
+    }
+}

@@ -1,0 +1,1 @@
+//! End-to-end tests of `wigbench calib` (run the real binary on shipped data).

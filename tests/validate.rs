@@ -1,0 +1,1 @@
+//! End-to-end tests of `wigbench validate` (run the real binary on shipped data).
