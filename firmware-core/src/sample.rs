@@ -92,7 +92,11 @@ impl MotorConfig {
     /// Mechanical RPM of the fan shaft from electrical RPM: `erpm / (poles / 2) / gear_ratio`.
     /// Returns `None` for an invalid configuration (odd or zero poles, non-positive ratio).
     pub fn mechanical_rpm(&self, erpm: f64) -> Option<f64> {
-        if self.poles < 2 || self.poles % 2 != 0 || !self.gear_ratio.is_finite() || self.gear_ratio <= 0.0 {
+        if self.poles < 2
+            || self.poles % 2 != 0
+            || !self.gear_ratio.is_finite()
+            || self.gear_ratio <= 0.0
+        {
             return None;
         }
         Some(erpm / f64::from(self.poles / 2) / self.gear_ratio)

@@ -83,12 +83,22 @@ pub trait Framer {
 }
 
 /// A protocol decoder that turns bytes into [`Sample`]s (framer + per-protocol state).
+///
+/// One frame may carry several samples (an `.FDR` row has `RPM` and `RPM2`, i.e. two motor
+/// channels), so samples are handed to a callback rather than returned. Every implementation
+/// is constructed as `XxxDecoder::new(channel, motor)` (see each protocol module).
 pub trait SampleSource {
-    /// Feed one byte with its optional receive time (s); returns a sample when a frame that
-    /// carries measurements completes (info frames update state and return `None`).
-    fn push(&mut self, byte: u8, time_s: Option<f64>) -> Option<Sample>;
-    /// End of input: any sample still held back.
-    fn flush(&mut self) -> Option<Sample>;
+    /// Feed one byte with its optional receive time (s); `emit` is called for each sample
+    /// completed by this byte (info frames update state and emit nothing).
+    fn push(&mut self, byte: u8, time_s: Option<f64>, emit: &mut dyn FnMut(Sample));
+    /// End of input: emit any sample still held back and drop partial state.
+    fn flush(&mut self, emit: &mut dyn FnMut(Sample));
     /// Counters of the underlying framer.
     fn stats(&self) -> FramerStats;
+    /// Feed a chunk of bytes without timestamps.
+    fn feed(&mut self, bytes: &[u8], emit: &mut dyn FnMut(Sample)) {
+        for &b in bytes {
+            self.push(b, None, emit);
+        }
+    }
 }
