@@ -1,1 +1,0 @@
-//! input (work in progress).
