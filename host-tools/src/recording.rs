@@ -25,30 +25,30 @@ use serde::Serialize;
 #[derive(Debug, thiserror::Error)]
 pub enum RecordingError {
     /// The file could not be created.
-    #[error("{}: cannot create MCAP file: {source}", path.display())]
+    #[error("{}: cannot create MCAP file: {error}", path.display())]
     Create {
         /// File path.
         path: PathBuf,
         /// Underlying error.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// The MCAP writer failed (I/O or a format rule).
-    #[error("{}: MCAP write failed: {source}", path.display())]
+    #[error("{}: MCAP write failed: {error}", path.display())]
     Mcap {
         /// File path.
         path: PathBuf,
         /// Underlying error.
-        source: mcap::McapError,
+        error: mcap::McapError,
     },
     /// A message could not be serialised.
-    #[error("{}: cannot encode message on {topic}: {source}", path.display())]
+    #[error("{}: cannot encode message on {topic}: {error}", path.display())]
     Encode {
         /// File path.
         path: PathBuf,
         /// Topic.
         topic: String,
         /// Underlying error.
-        source: serde_json::Error,
+        error: serde_json::Error,
     },
 }
 
@@ -203,9 +203,9 @@ pub struct Recorder<W: Write + Seek> {
 impl Recorder<BufWriter<File>> {
     /// Create (truncate) `path` and start an MCAP file in it.
     pub fn create(path: &Path) -> Result<Self, RecordingError> {
-        let file = File::create(path).map_err(|source| RecordingError::Create {
+        let file = File::create(path).map_err(|error| RecordingError::Create {
             path: path.to_owned(),
-            source,
+            error,
         })?;
         Recorder::new(BufWriter::with_capacity(1 << 20, file), path)
     }
@@ -218,9 +218,9 @@ impl<W: Write + Seek> Recorder<W> {
             .profile("")
             .library(concat!("wigbench ", env!("CARGO_PKG_VERSION")))
             .compression(Some(mcap::Compression::Lz4));
-        let writer = options.create(w).map_err(|source| RecordingError::Mcap {
+        let writer = options.create(w).map_err(|error| RecordingError::Mcap {
             path: path.to_owned(),
-            source,
+            error,
         })?;
         Ok(Recorder {
             writer,
@@ -233,10 +233,10 @@ impl<W: Write + Seek> Recorder<W> {
         })
     }
 
-    fn mcap_err(&self, source: mcap::McapError) -> RecordingError {
+    fn mcap_err(&self, error: mcap::McapError) -> RecordingError {
         RecordingError::Mcap {
             path: self.path.clone(),
-            source,
+            error,
         }
     }
 
@@ -277,7 +277,7 @@ impl<W: Write + Seek> Recorder<W> {
         message: &T,
     ) -> Result<(), RecordingError> {
         self.buf.clear();
-        if let Err(source) = serde_json::to_writer(&mut self.buf, message) {
+        if let Err(error) = serde_json::to_writer(&mut self.buf, message) {
             let topic = self
                 .topics
                 .iter()
@@ -287,7 +287,7 @@ impl<W: Write + Seek> Recorder<W> {
             return Err(RecordingError::Encode {
                 path: self.path.clone(),
                 topic,
-                source,
+                error,
             });
         }
         let seq = self.sequences.entry(channel).or_insert(0);
@@ -303,7 +303,7 @@ impl<W: Write + Seek> Recorder<W> {
             .write_to_known_channel(&header, &self.buf)
             .map_err(|e| RecordingError::Mcap {
                 path: self.path.clone(),
-                source: e,
+                error: e,
             })?;
         self.messages += 1;
         Ok(())
@@ -346,7 +346,7 @@ impl<W: Write + Seek> Recorder<W> {
         let mut inner = self.writer.into_inner();
         inner.flush().map_err(|e| RecordingError::Mcap {
             path: self.path.clone(),
-            source: e.into(),
+            error: e.into(),
         })?;
         Ok(self.messages)
     }

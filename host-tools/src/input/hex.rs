@@ -123,9 +123,9 @@ impl<R: BufRead> ByteSource for HexReader<R> {
         let mut read = 0;
         while read < CHUNK_BYTES {
             let (n, truncated) = read_line_bounded(&mut self.inner, &mut self.line, MAX_LINE)
-                .map_err(|source| InputError::Io {
+                .map_err(|error| InputError::Io {
                     path: self.path.clone(),
-                    source,
+                    error,
                 })?;
             if n == 0 {
                 return Ok(false);

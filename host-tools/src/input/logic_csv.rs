@@ -161,9 +161,9 @@ impl<R: BufRead> ByteSource for LogicCsvReader<R> {
         let mut read = 0;
         while read < CHUNK_BYTES {
             let (n, truncated) = read_line_bounded(&mut self.inner, &mut self.line, MAX_LINE)
-                .map_err(|source| InputError::Io {
+                .map_err(|error| InputError::Io {
                     path: self.path.clone(),
-                    source,
+                    error,
                 })?;
             if n == 0 {
                 if self.columns.is_none() {

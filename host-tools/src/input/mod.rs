@@ -124,12 +124,12 @@ impl std::fmt::Display for Position {
 #[derive(Debug, thiserror::Error)]
 pub enum InputError {
     /// The file could not be opened or read.
-    #[error("{}: cannot read: {source}", path.display())]
+    #[error("{}: cannot read: {error}", path.display())]
     Io {
         /// File path.
         path: PathBuf,
         /// Underlying error.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// The content is not what the format expects.
     #[error("{}: {position}: {message}", path.display())]
@@ -206,9 +206,9 @@ pub fn open(
     path: &Path,
     format: Option<InputFormat>,
 ) -> Result<(Box<dyn ByteSource + Send>, InputFormat), InputError> {
-    let io = |source| InputError::Io {
+    let io = |error| InputError::Io {
         path: path.to_owned(),
-        source,
+        error,
     };
     let mut file = File::open(path).map_err(io)?;
     let format = match format {

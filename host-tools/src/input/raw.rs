@@ -37,10 +37,10 @@ impl<R: Read> ByteSource for RawReader<R> {
                     return Ok(true);
                 }
                 Err(e) if e.kind() == ErrorKind::Interrupted => continue,
-                Err(source) => {
+                Err(error) => {
                     return Err(InputError::Io {
                         path: self.path.clone(),
-                        source,
+                        error,
                     });
                 }
             }
