@@ -166,6 +166,9 @@ pub fn feed_chunk(dec: &mut dyn SampleSource, chunk: &Chunk, emit: &mut dyn FnMu
     }
 }
 
+/// Auto-detection score: bytes in accepted frames, accepted frames, fewer checksum errors.
+type Score = (u64, u64, std::cmp::Reverse<u64>);
+
 /// Pick the protocol of `path` (see the module docs for the rule).
 pub fn detect_protocol(
     path: &Path,
@@ -179,7 +182,7 @@ pub fn detect_protocol(
     while chunk.len() < AUTO_PREFIX_BYTES && src.read_chunk(&mut chunk)? {}
     chunk.bytes.truncate(AUTO_PREFIX_BYTES);
     chunk.times.truncate(AUTO_PREFIX_BYTES);
-    let mut best: Option<(Protocol, (u64, u64, std::cmp::Reverse<u64>))> = None;
+    let mut best: Option<(Protocol, Score)> = None;
     let mut tried = Vec::new();
     for p in BYTE_PROTOCOLS {
         let Ok(mut dec) = decoder_for(p, 0, MotorConfig::default()) else {
