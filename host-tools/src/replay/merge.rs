@@ -2,7 +2,7 @@
 //!
 //! Each [`InputStream`] owns a capture reader and its decoder and keeps the samples decoded
 //! from its current chunk (at most one chunk, about 64 KiB of file, so memory is bounded by
-//! the number of inputs). [`Merger::next`] returns the sample with the smallest time over all
+//! the number of inputs). [`Merger::next_sample`] returns the sample with the smallest time over all
 //! inputs (ties: lower input index first). Samples without a time cannot be placed on the
 //! time base and are counted, not merged. An input whose times go backwards is merged as it
 //! comes (its sample is simply the next one of that input).
@@ -121,7 +121,7 @@ impl Merger {
     }
 
     /// The next sample in time order and the index of its input; `None` when all are done.
-    pub fn next(&mut self) -> Result<Option<(usize, Sample)>, InputError> {
+    pub fn next_sample(&mut self) -> Result<Option<(usize, Sample)>, InputError> {
         let mut best: Option<(usize, f64)> = None;
         for (i, input) in self.inputs.iter_mut().enumerate() {
             if let Some(t) = input.head_time()? {
@@ -200,7 +200,7 @@ pub(crate) mod tests {
         let b = stream("0.1 04\n0.2 05\n09\n0.4 06\n", 1, Protocol::Kiss);
         let mut m = Merger::new(vec![a, b]);
         let mut got = Vec::new();
-        while let Some((i, s)) = m.next().unwrap() {
+        while let Some((i, s)) = m.next_sample().unwrap() {
             got.push((i, s.time_s.unwrap(), s.rpm.unwrap()));
         }
         let times: Vec<f64> = got.iter().map(|g| g.1).collect();

@@ -458,7 +458,7 @@ pub fn replay(
     };
     progress(0, total);
     loop {
-        let next = match merger.next() {
+        let next = match merger.next_sample() {
             Ok(n) => n,
             Err(e) => {
                 first_error = Some(e.into());
