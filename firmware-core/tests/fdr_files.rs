@@ -307,3 +307,32 @@ fn multi_session_2_fdr() {
     let s = &d.decoder.sessions()[2];
     assert_eq!((s.first_ms, s.last_ms), (Some(35_000), Some(668_500)));
 }
+
+#[test]
+fn header_emit_reproduces_the_files() {
+    // Header::emit writes the header lines back byte for byte (the real files use LF and
+    // single spaces), except for empty.fdr's doubled space (§1.5 pitfall 2), which is
+    // normalised; re-parsing the output gives an equal header in every case.
+    for name in [
+        "empty.fdr",
+        "t600-1.fdr",
+        "old-3.fdr",
+        "multi-session-2.fdr",
+    ] {
+        let bytes = read_log(name);
+        let d = decode(&bytes);
+        let h = d.decoder.header().unwrap();
+        let mut buf = [0u8; 2048];
+        let n = h.emit(&mut buf).unwrap();
+        let expected = String::from_utf8(bytes.clone())
+            .unwrap()
+            .split_inclusive('\n')
+            .take(5 + 2 * h.sessions().len())
+            .collect::<String>()
+            .replace("GForceX*100  GForceY*100", "GForceX*100 GForceY*100");
+        assert_eq!(std::str::from_utf8(&buf[..n]).unwrap(), expected, "{name}");
+        let again = decode(&buf[..n]);
+        assert_eq!(again.decoder.header(), Some(h), "{name}");
+        assert_eq!(h.emit(&mut buf[..40]), None);
+    }
+}

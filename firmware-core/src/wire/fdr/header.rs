@@ -133,6 +133,32 @@ impl Header {
     pub fn columns(&self) -> &ColumnMap {
         &self.columns
     }
+
+    /// Write the header back as text (LF line ends, single spaces; the setup numbers in
+    /// shortest round-trip form), so that parsing the output gives an equal header. Returns
+    /// the length, or `None` if `out` is too small.
+    pub fn emit(&self, out: &mut [u8]) -> Option<usize> {
+        use core::fmt::Write;
+        let mut w = text::SliceWriter::new(out);
+        let mut go = || -> core::fmt::Result {
+            writeln!(w, "{}", self.name())?;
+            for (i, v) in self.setup.iter().enumerate() {
+                write!(w, "{}{v}", if i == 0 { "" } else { " " })?;
+            }
+            let a = self.all_sessions;
+            write!(w, "\nAll Sessions\n{} {}\n", a.first, a.last)?;
+            for (i, r) in self.sessions.iter().enumerate() {
+                write!(w, "Session {}\n{} {}\n", i + 1, r.first, r.last)?;
+            }
+            for i in 0..self.columns.len() {
+                let sep = if i == 0 { "" } else { " " };
+                write!(w, "{sep}{}", self.columns.name(i).unwrap_or(""))?;
+            }
+            w.write_str("\n")
+        };
+        go().ok()?;
+        w.finish()
+    }
 }
 
 /// Where the header parser is.
