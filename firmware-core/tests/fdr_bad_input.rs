@@ -177,3 +177,24 @@ fn bad_session_range() {
     assert_eq!(e.line(), 6);
     assert!(e.to_string().contains("session range"), "{e}");
 }
+
+#[test]
+fn missing_column_header_line() {
+    // Line 7 (the column names) removed: line 7 is now row 0, a line of numbers.
+    let text = String::from_utf8(read_log("t600-1.fdr")).unwrap();
+    let bytes: String = text
+        .split_inclusive('\n')
+        .enumerate()
+        .filter(|(i, _)| *i != 6)
+        .map(|(_, l)| l)
+        .collect();
+    let d = decode(bytes.as_bytes());
+    assert_eq!(
+        d.decoder.header_error(),
+        Some(&FdrError::Expected {
+            line: 7,
+            expected: "the column header line (column names)"
+        })
+    );
+    assert!(d.rows.is_empty());
+}

@@ -161,6 +161,21 @@ fn t600_1_options() {
     assert_eq!(d.samples[0].temperature_c, Some(0.0));
     assert_eq!(d.samples[0].speed_mps, None);
     assert_eq!(d.samples[0].throttle, None);
+    // DetectOnly: t600-1.fdr has no sentinel (Temp*10 are all 0), so no temperatures at all;
+    // multi-session-2.fdr has the °C sentinel on row 0, so every row has one.
+    let o = FdrOptions {
+        temp_unit: TempUnitSetting::DetectOnly,
+        ..FdrOptions::default()
+    };
+    let d = decode_with(&bytes, o);
+    assert!(d.samples.iter().all(|s| s.temperature_c.is_none()));
+    let d = decode_with(&read_log("multi-session-2.fdr"), o);
+    assert!(
+        d.samples
+            .iter()
+            .filter(|s| s.channel == 0)
+            .all(|s| s.temperature_c.is_some())
+    );
 }
 
 #[test]

@@ -186,11 +186,13 @@ impl FdrDecoder {
         self.detected_unit
     }
 
-    /// Temperature unit used for conversion now.
-    pub fn temp_unit(&self) -> TempUnit {
+    /// Temperature unit used for conversion now (`None`: not known yet under
+    /// [`TempUnitSetting::DetectOnly`]).
+    pub fn temp_unit(&self) -> Option<TempUnit> {
         match self.options.temp_unit {
-            TempUnitSetting::Fixed(u) => u,
-            TempUnitSetting::Auto { default } => self.detected_unit.unwrap_or(default),
+            TempUnitSetting::Fixed(u) => Some(u),
+            TempUnitSetting::Auto { default } => Some(self.detected_unit.unwrap_or(default)),
+            TempUnitSetting::DetectOnly => self.detected_unit,
         }
     }
 
@@ -346,7 +348,9 @@ impl FdrDecoder {
         s.rpm = row.rpm().map(|r| r * o.rpm_scale);
         s.voltage_v = row.voltage_v();
         s.current_a = row.current_a();
-        s.temperature_c = row.temperature_c(o.temperature_probe, self.temp_unit());
+        s.temperature_c = self
+            .temp_unit()
+            .and_then(|u| row.temperature_c(o.temperature_probe, u));
         s.throttle = o
             .throttle_full_scale
             .filter(|fs| *fs != 0.0)

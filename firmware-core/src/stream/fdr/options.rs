@@ -22,6 +22,9 @@ pub enum TempUnitSetting {
     },
     /// The user knows the software setting: always this unit (sentinels still mean "no sensor").
     Fixed(TempUnit),
+    /// Report temperatures only once a sentinel has told the unit (rows before that, and
+    /// files without any sentinel, give `temperature_c = None`).
+    DetectOnly,
 }
 
 /// Which column feeds `Sample::speed_mps`.

@@ -155,6 +155,14 @@ impl ColumnMap {
     /// Build the map from the column header line (`line` is its 1-based number, for errors).
     /// Splits on runs of whitespace. A repeated known name keeps its first position.
     pub fn parse(header: &[u8], line: u32) -> Result<ColumnMap, FdrError> {
+        let mut t = text::tokens(header);
+        if t.clone().next().is_none() || t.any(|t| text::parse_decimal(t).is_some()) {
+            // No column name is a bare number: this is a data row, the header line is missing.
+            return Err(FdrError::Expected {
+                line,
+                expected: "the column header line (column names)",
+            });
+        }
         let mut map = ColumnMap::default();
         for (i, tok) in text::tokens(header).enumerate() {
             let name = core::str::from_utf8(tok)
@@ -178,12 +186,6 @@ impl ColumnMap {
                     *slot = i as u8;
                 }
             }
-        }
-        if map.names.is_empty() {
-            return Err(FdrError::Expected {
-                line,
-                expected: "the column header line (column names)",
-            });
         }
         Ok(map)
     }
