@@ -6,6 +6,7 @@
 //! * [`wire`]: zero-copy views and `Repr`s of every telemetry frame format (smoltcp style).
 //! * [`stream`]: streaming framers, fed any chunk of bytes, yielding frames, with counters.
 //! * [`sample`]: the one SI-unit record every decoder maps to.
+//! * [`drag`]: hold-last resampling of per-motor RPM and the measured drag estimate.
 //! * [`calibration`]: thrust from mechanical RPM (evaluation only; fitting lives in `calib`)
 //!   and the drag estimate `drag = total thrust / Mfactor`.
 //! * [`hydro`], [`aero`], [`stability`]: the physics cores.
@@ -27,6 +28,7 @@ extern crate std;
 pub mod aero;
 pub mod calibration;
 pub mod checksum;
+pub mod drag;
 pub mod hydro;
 pub mod sample;
 pub mod stability;
