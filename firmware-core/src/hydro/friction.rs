@@ -94,37 +94,13 @@ mod tests {
     /// Reference values from `scripts/reference/friction_reference.py` (double precision,
     /// Schoenherr solved by bisection to 1e-15 relative, formulas as cited in the module docs).
     const REFERENCE: [(f64, f64, f64); 6] = [
-        // (Re, ITTC 1957, Schoenherr)
-        (
-            1.0e5,
-            8.333_333_333_333_333_2e-3,
-            7.179_391_968_135_413_2e-3,
-        ),
-        (
-            1.0e6,
-            4.687_499_999_999_999_8e-3,
-            4.409_433_162_164_666_2e-3,
-        ),
-        (
-            5.0e6,
-            3.396_690_041_241_146_3e-3,
-            3.293_767_607_794_809_7e-3,
-        ),
-        (
-            1.0e7,
-            3.000_000_000_000_000_1e-3,
-            2.934_278_608_900_823_7e-3,
-        ),
-        (
-            1.0e8,
-            2.083_333_333_333_333_3e-3,
-            2.072_030_169_595_691_5e-3,
-        ),
-        (
-            1.0e9,
-            1.530_612_244_897_959_1e-3,
-            1.530_936_995_698_375_2e-3,
-        ),
+        // (Re, ITTC 1957, Schoenherr), printed with 15 significant digits
+        (1.0e5, 8.33333333333333e-03, 7.17939196813541e-03),
+        (1.0e6, 4.68750000000000e-03, 4.40943316216467e-03),
+        (5.0e6, 3.39669004124115e-03, 3.29376760779481e-03),
+        (1.0e7, 3.00000000000000e-03, 2.93427860890082e-03),
+        (1.0e8, 2.08333333333333e-03, 2.07203016959569e-03),
+        (1.0e9, 1.53061224489796e-03, 1.53093699569838e-03),
     ];
 
     #[test]
@@ -132,7 +108,7 @@ mod tests {
         for (re, ittc, sch) in REFERENCE {
             let a = ittc1957(re).unwrap();
             let b = schoenherr(re).unwrap();
-            assert!((a - ittc).abs() < 1e-15, "ittc Re {re}: {a}");
+            assert!((a / ittc - 1.0).abs() < 1e-13, "ittc Re {re}: {a}");
             assert!((b / sch - 1.0).abs() < 1e-12, "schoenherr Re {re}: {b}");
             // The Schoenherr root satisfies its defining equation.
             assert!((0.242 / libm::sqrt(b) - libm::log10(re * b)).abs() < 1e-12);
