@@ -1,10 +1,26 @@
-//! `wigbench ports` (not implemented yet).
+//! `wigbench ports`: list the serial ports this machine has.
 
 /// Flags of `wigbench ports`.
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Print JSON (one object per port: `name`, `kind`, and USB ids when known).
+    #[arg(long)]
+    json: bool,
+}
 
 /// Run `wigbench ports`.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("wigbench ports is not implemented yet")
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let ports = wigbench::ingest::list_ports()?;
+    if args.json {
+        for p in &ports {
+            println!("{}", serde_json::to_string(p)?);
+        }
+    } else if ports.is_empty() {
+        println!("no serial ports found (a pseudo-terminal works too: pass its path to --port)");
+    } else {
+        for p in &ports {
+            println!("{:<24} {}", p.name, p.description());
+        }
+    }
+    Ok(())
 }

@@ -1,1 +1,0 @@
-//! ingest (work in progress).
