@@ -15,6 +15,7 @@
 //! port lost later is a recorded gap.
 
 pub mod port;
+pub mod session;
 
 /// A serial port found on this machine.
 #[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]

@@ -312,9 +312,9 @@ mod tests {
 
     #[test]
     fn open_error_names_the_port() {
-        let e = open_port("/nonexistent/ttyWIG0", 115_200)
-            .err()
-            .expect("must fail");
+        let Err(e) = open_port("/nonexistent/ttyWIG0", 115_200) else {
+            panic!("opening a missing port must fail");
+        };
         let msg = e.to_string();
         assert!(
             msg.contains("/nonexistent/ttyWIG0") && msg.contains("115200"),
