@@ -10,6 +10,7 @@
 //! * [`calibration`]: thrust from mechanical RPM (evaluation only; fitting lives in `calib`)
 //!   and the drag estimate `drag = total thrust / Mfactor`.
 //! * [`hydro`], [`aero`], [`stability`]: the physics cores.
+//! * [`checks`]: the on-the-fly checker over fixed-size prediction tables.
 //! * [`units`] and [`checksum`]: the single home for unit conversions and checksums.
 //!
 //! ## Contracts
@@ -27,6 +28,7 @@ extern crate std;
 
 pub mod aero;
 pub mod calibration;
+pub mod checks;
 pub mod checksum;
 pub mod drag;
 pub mod hydro;
