@@ -11,6 +11,7 @@ pub mod input;
 pub mod plot;
 pub mod recording;
 pub mod replay;
+pub mod rig;
 pub mod stability;
 pub mod validate;
 pub mod vehicle;
