@@ -6,9 +6,11 @@
 //! * [`wire`]: zero-copy views and `Repr`s of every telemetry frame format (smoltcp style).
 //! * [`stream`]: streaming framers, fed any chunk of bytes, yielding frames, with counters.
 //! * [`sample`]: the one SI-unit record every decoder maps to.
+//! * [`drag`]: hold-last resampling of per-motor RPM and the measured drag estimate.
 //! * [`calibration`]: thrust from mechanical RPM (evaluation only; fitting lives in `calib`)
 //!   and the drag estimate `drag = total thrust / Mfactor`.
 //! * [`hydro`], [`aero`], [`stability`]: the physics cores.
+//! * [`checks`]: the on-the-fly checker over fixed-size prediction tables.
 //! * [`units`] and [`checksum`]: the single home for unit conversions and checksums.
 //!
 //! ## Contracts
@@ -26,7 +28,9 @@ extern crate std;
 
 pub mod aero;
 pub mod calibration;
+pub mod checks;
 pub mod checksum;
+pub mod drag;
 pub mod hydro;
 pub mod sample;
 pub mod stability;
