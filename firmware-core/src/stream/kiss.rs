@@ -1,1 +1,0 @@
-//! kiss streaming framer (work in progress).

@@ -1,1 +1,0 @@
-//! kiss wire format (work in progress).
