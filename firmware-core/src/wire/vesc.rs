@@ -1,1 +1,0 @@
-//! vesc wire format (work in progress).
