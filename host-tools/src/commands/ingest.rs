@@ -1,10 +1,190 @@
-//! `wigbench ingest` (not implemented yet).
+//! `wigbench ingest`: live serial capture from the bench to MCAP (+ CSV), with a live view.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+use anyhow::{Context, bail};
+use firmware_core::calibration::Calibration;
+use firmware_core::sample::{MotorConfig, Protocol};
+use wigbench::decode::{MotorMap, decoder_for};
+use wigbench::ingest::record::FileSink;
+use wigbench::ingest::session::{InputStatus, LiveInput, StopReason, run_session};
+use wigbench::ingest::{PortSpec, default_baud};
+use wigbench::vehicle::Vehicle;
 
 /// Flags of `wigbench ingest`.
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// A port: `PROTOCOL[:CHANNEL]=PATH[@BAUD]`, e.g. `kiss:0=/dev/ttyUSB0@115200`. Repeat for
+    /// several ESCs or a GPS.
+    #[arg(long = "input", value_name = "SPEC")]
+    inputs: Vec<String>,
+    /// A port path (simple form; uses --protocol, --baud and --channel, channels counting up).
+    #[arg(long = "port", value_name = "PATH")]
+    ports: Vec<String>,
+    /// Protocol of the --port ports.
+    #[arg(long, default_value = "kiss")]
+    protocol: String,
+    /// Baud rate of the --port ports (default: the protocol's usual rate).
+    #[arg(long)]
+    baud: Option<u32>,
+    /// Channel of the first --port port.
+    #[arg(long, default_value_t = 0)]
+    channel: u8,
+    /// Vehicle description (motors, poles, Mfactor).
+    #[arg(long)]
+    vehicle: Option<PathBuf>,
+    /// Pole count: `14` or per channel `0=14,1=12` (overrides the vehicle file).
+    #[arg(long)]
+    poles: Option<String>,
+    /// Mfactor for the live drag (overrides the vehicle file; default 0.98, the thesis value).
+    #[arg(long)]
+    mfactor: Option<f64>,
+    /// MCAP output (raw bytes, samples, port events).
+    #[arg(short = 'o', long = "output")]
+    output: Option<PathBuf>,
+    /// Samples CSV output.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Stop after this long (`60s`, `2m`, `500ms`); default: until Ctrl-C / SIGTERM.
+    #[arg(long, value_parser = parse_duration)]
+    duration: Option<Duration>,
+    /// Live-view refresh interval in seconds.
+    #[arg(long, default_value_t = 1.0)]
+    status_interval: f64,
+}
+
+/// Parse `60s`, `2m`, `500ms`, `1.5` (seconds).
+pub fn parse_duration(s: &str) -> Result<Duration, String> {
+    let s = s.trim();
+    let (num, scale) = if let Some(v) = s.strip_suffix("ms") {
+        (v, 1e-3)
+    } else if let Some(v) = s.strip_suffix('s') {
+        (v, 1.0)
+    } else if let Some(v) = s.strip_suffix('m') {
+        (v, 60.0)
+    } else if let Some(v) = s.strip_suffix('h') {
+        (v, 3600.0)
+    } else {
+        (s, 1.0)
+    };
+    let v: f64 = num.trim().parse().map_err(|_| format!("{s:?} is not a duration like 60s, 2m or 500ms"))?;
+    if !(v.is_finite() && v >= 0.0) {
+        return Err(format!("{s:?} is not a duration like 60s, 2m or 500ms"));
+    }
+    Ok(Duration::from_secs_f64(v * scale))
+}
+
+fn view(t: f64, status: &[InputStatus], cal: &Calibration, mfactor: f64, tty: bool) {
+    let mut thrust_total = 0.0;
+    let mut lines = Vec::new();
+    for s in status {
+        let last = s.last.as_ref();
+        let rpm = last.and_then(|l| l.rpm);
+        let thrust = rpm.and_then(|r| cal.thrust(r)).map(|e| e.thrust_n);
+        thrust_total += thrust.unwrap_or(0.0);
+        let f = |v: Option<f64>, p: usize| v.map_or("-".to_owned(), |v| format!("{v:.p$}"));
+        lines.push(format!(
+            "{:<10} {:>4} {:>8} {:>9} {:>8} {:>7.1} {:>8} {:>7}{}",
+            s.label,
+            last.map_or("-".into(), |l| l.channel.to_string()),
+            f(rpm, 0),
+            f(thrust, 2),
+            f(last.and_then(|l| l.speed_mps), 2),
+            s.samples_per_s,
+            s.stats.checksum_errors,
+            s.gaps,
+            if s.connected { "" } else { "  (port lost, reopening)" }
+        ));
+    }
+    let drag = thrust_total / mfactor;
+    if tty {
+        print!("\x1b[H\x1b[2J");
+        println!("wigbench ingest   t = {t:7.1} s   drag = {drag:.2} N  (Ctrl-C stops and keeps the recording)");
+        println!("{:<10} {:>4} {:>8} {:>9} {:>8} {:>7} {:>8} {:>7}", "input", "ch", "rpm", "thrust_n", "speed_mps", "fr/s", "crc_err", "gaps");
+        for l in lines {
+            println!("{l}");
+        }
+    } else {
+        println!("t={t:.1}s drag_n={drag:.3} | {}", lines.join(" | "));
+    }
+}
 
 /// Run `wigbench ingest`.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("wigbench ingest is not implemented yet")
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let mut specs = Vec::new();
+    for (i, s) in args.inputs.iter().enumerate() {
+        specs.push(PortSpec::parse(s, i as u8).map_err(anyhow::Error::msg)?);
+    }
+    if !args.ports.is_empty() {
+        let protocol = Protocol::from_name(&args.protocol)
+            .with_context(|| format!("--protocol {:?}: unknown protocol", args.protocol))?;
+        for (i, p) in args.ports.iter().enumerate() {
+            specs.push(PortSpec {
+                protocol,
+                channel: args.channel.saturating_add(i as u8),
+                path: p.clone(),
+                baud: args.baud.unwrap_or(default_baud(protocol)),
+            });
+        }
+    }
+    if specs.is_empty() {
+        bail!("no port given: use --input PROTOCOL[:CHANNEL]=PATH[@BAUD] or --port PATH");
+    }
+    let vehicle = args.vehicle.as_deref().map(Vehicle::load).transpose()?;
+    let mut motors = MotorMap::default();
+    if let Some(v) = &vehicle {
+        for m in &v.motors {
+            motors.channels.insert(m.channel, MotorConfig { poles: m.poles, gear_ratio: m.gear_ratio });
+        }
+    }
+    if let Some(p) = &args.poles {
+        motors.apply_poles(p)?;
+    }
+    let mfactor = args.mfactor.or(vehicle.as_ref().and_then(|v| v.drag.as_ref().map(|d| d.mfactor))).unwrap_or(0.98);
+    if !(mfactor.is_finite() && mfactor > 0.0) {
+        bail!("--mfactor must be a positive number");
+    }
+    let mut inputs = Vec::new();
+    for s in &specs {
+        let decoder = decoder_for(s.protocol, s.channel, motors.get(s.channel))?;
+        inputs.push(LiveInput {
+            label: format!("{}{}", s.protocol.name(), s.channel),
+            path: s.path.clone(),
+            baud: s.baud,
+            decoder,
+        });
+    }
+    let mut sink = FileSink::create(args.output.as_deref(), args.csv.as_deref())?;
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed)).context("cannot install the Ctrl-C/SIGTERM handler")?;
+    }
+    let tty = std::io::stdout().is_terminal();
+    let cal = Calibration::thesis_line();
+    let every = Duration::from_secs_f64(args.status_interval.max(0.05));
+    let result = run_session(inputs, &mut sink, stop, args.duration, every, |t, st| view(t, st, &cal, mfactor, tty));
+    // Finish the files whatever happened: what was recorded is kept.
+    let finished = sink.finish();
+    let (reason, status) = result?;
+    let messages = finished?;
+    eprintln!(
+        "ingest stopped ({}): {} MCAP messages",
+        match reason {
+            StopReason::Duration => "duration reached",
+            StopReason::Interrupted => "interrupted",
+        },
+        messages
+    );
+    for s in &status {
+        eprintln!(
+            "  {}: {} bytes, {} samples, {} frames, {} checksum errors, {} skipped bytes, {} gaps",
+            s.label, s.bytes, s.samples, s.stats.frames_accepted, s.stats.checksum_errors, s.stats.bytes_skipped, s.gaps
+        );
+    }
+    Ok(())
 }

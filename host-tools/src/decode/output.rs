@@ -90,6 +90,11 @@ impl<W: Write> SampleWriter<W> {
         self.out.write_all(&self.line)
     }
 
+    /// Flush what was written so far to the inner writer.
+    pub fn flush(&mut self) -> std::io::Result<()> {
+        self.out.flush()
+    }
+
     /// Samples written.
     pub fn count(&self) -> u64 {
         self.written

@@ -15,6 +15,7 @@
 //! port lost later is a recorded gap.
 
 pub mod port;
+pub mod record;
 pub mod session;
 
 /// A serial port found on this machine.
@@ -70,4 +71,80 @@ pub fn list_ports() -> Result<Vec<PortInfo>, serialport::Error> {
         .collect();
     out.sort_by(|a, b| a.name.cmp(&b.name));
     Ok(out)
+}
+
+/// The line rate each protocol uses by default (telemetry-formats.md): KISS, VESC and
+/// Hobbywing V5 115200; Hobbywing V4/V3/XRotor 19200; Vector 57600; NMEA 9600.
+pub fn default_baud(p: firmware_core::sample::Protocol) -> u32 {
+    use firmware_core::sample::Protocol as P;
+    match p {
+        P::Kiss | P::Vesc | P::HobbywingV5 | P::Dshot | P::Fdr => 115_200,
+        P::HobbywingV4 | P::HobbywingV3 | P::XRotor => 19_200,
+        P::Vector => 57_600,
+        P::Nmea => 9_600,
+    }
+}
+
+/// One `--input PROTOCOL[:CHANNEL]=PATH[@BAUD]` of `wigbench ingest`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PortSpec {
+    /// Protocol on the port.
+    pub protocol: firmware_core::sample::Protocol,
+    /// Channel its samples report.
+    pub channel: u8,
+    /// Device path.
+    pub path: String,
+    /// Baud rate.
+    pub baud: u32,
+}
+
+impl PortSpec {
+    /// Parse `kiss:0=/dev/ttyUSB0@115200` (channel defaults to `default_channel`, baud to the
+    /// protocol's [`default_baud`]).
+    pub fn parse(spec: &str, default_channel: u8) -> Result<PortSpec, String> {
+        let (head, tail) = spec
+            .split_once('=')
+            .ok_or_else(|| format!("--input {spec:?}: expected PROTOCOL[:CHANNEL]=PATH[@BAUD]"))?;
+        let (proto, channel) = match head.split_once(':') {
+            Some((p, c)) => (
+                p,
+                c.parse::<u8>()
+                    .map_err(|_| format!("--input {spec:?}: channel {c:?} is not 0-255"))?,
+            ),
+            None => (head, default_channel),
+        };
+        let protocol = firmware_core::sample::Protocol::from_name(proto)
+            .ok_or_else(|| format!("--input {spec:?}: unknown protocol {proto:?}"))?;
+        let (path, baud) = match tail.rsplit_once('@') {
+            Some((p, b)) => (
+                p,
+                b.parse::<u32>()
+                    .ok()
+                    .filter(|b| *b > 0)
+                    .ok_or_else(|| format!("--input {spec:?}: baud {b:?} is not a positive integer"))?,
+            ),
+            None => (tail, default_baud(protocol)),
+        };
+        if path.is_empty() {
+            return Err(format!("--input {spec:?}: empty port path"));
+        }
+        Ok(PortSpec { protocol, channel, path: path.to_owned(), baud })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use firmware_core::sample::Protocol;
+
+    #[test]
+    fn port_specs() {
+        let p = PortSpec::parse("kiss:1=/dev/ttyUSB0@57600", 0).unwrap();
+        assert_eq!((p.protocol, p.channel, p.path.as_str(), p.baud), (Protocol::Kiss, 1, "/dev/ttyUSB0", 57_600));
+        let q = PortSpec::parse("hobbywing-v4=/dev/ttyACM0", 3).unwrap();
+        assert_eq!((q.channel, q.baud), (3, 19_200));
+        assert!(PortSpec::parse("kiss:x=/dev/a", 0).unwrap_err().contains("channel"));
+        assert!(PortSpec::parse("foo=/dev/a", 0).unwrap_err().contains("unknown protocol"));
+        assert!(PortSpec::parse("/dev/a", 0).is_err());
+    }
 }

@@ -1,0 +1,141 @@
+//! The recording side of a live session: MCAP (raw bytes, decoded samples, port events) and
+//! an optional samples CSV. Shapes and topics are those of `wigbench replay`
+//! ([`crate::recording`]): `/raw/<input>`, `/esc/<channel>`, `/gps`, plus `/ingest/events`
+//! for ports lost and reopened, so a gap in the data is visible in the file.
+//!
+//! Durability: [`IngestSink::checkpoint`] closes the current MCAP chunk and flushes it and the
+//! CSV to disk, so a killed process leaves files readable up to the last checkpoint.
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+use firmware_core::sample::{Protocol, Sample};
+use serde::Serialize;
+
+use super::port::PortEvent;
+use super::session::IngestSink;
+use crate::decode::{OutputFormat, SampleWriter};
+use crate::recording::{JsonSchema, Recorder, RecordingError};
+
+/// Topic of a decoded sample: `/gps` for GPS sources, else `/esc/<channel>`.
+pub fn sample_topic(s: &Sample) -> String {
+    match s.source {
+        Protocol::Nmea => "/gps".to_owned(),
+        _ => format!("/esc/{}", s.channel),
+    }
+}
+
+/// JSON schema of `/ingest/events`.
+pub const EVENT_SCHEMA: JsonSchema = JsonSchema {
+    name: "wigbench.PortEvent",
+    text: r#"{"type":"object","title":"wigbench.PortEvent","properties":{"time_s":{"type":"number","description":"session time, s"},"input":{"type":"string"},"event":{"type":"string","enum":["lost","reopened"]},"reason":{"type":["string","null"]}},"required":["time_s","input","event"]}"#,
+};
+
+#[derive(Serialize)]
+struct EventMessage<'a> {
+    time_s: f64,
+    input: &'a str,
+    event: &'static str,
+    reason: Option<&'a str>,
+}
+
+/// Errors of the ingest recording.
+#[derive(Debug, thiserror::Error)]
+pub enum RecordError {
+    /// MCAP failure.
+    #[error(transparent)]
+    Mcap(#[from] RecordingError),
+    /// CSV failure.
+    #[error("{}: cannot write samples CSV: {source}", path.display())]
+    Csv {
+        /// CSV path.
+        path: PathBuf,
+        /// Underlying error.
+        source: std::io::Error,
+    },
+}
+
+/// MCAP + CSV sink.
+pub struct FileSink {
+    recorder: Option<Recorder<BufWriter<File>>>,
+    csv: Option<(PathBuf, SampleWriter<BufWriter<File>>)>,
+    /// Samples recorded.
+    pub samples: u64,
+    /// Raw chunks recorded.
+    pub raw_chunks: u64,
+}
+
+impl FileSink {
+    /// Create the outputs (either may be absent).
+    pub fn create(mcap: Option<&Path>, csv: Option<&Path>) -> Result<FileSink, RecordError> {
+        let recorder = mcap.map(Recorder::create).transpose()?;
+        let csv = match csv {
+            None => None,
+            Some(p) => {
+                let f = File::create(p).map_err(|source| RecordError::Csv { path: p.to_owned(), source })?;
+                let mut w = SampleWriter::new(BufWriter::new(f), OutputFormat::Csv);
+                w.header().map_err(|source| RecordError::Csv { path: p.to_owned(), source })?;
+                Some((p.to_owned(), w))
+            }
+        };
+        Ok(FileSink { recorder, csv, samples: 0, raw_chunks: 0 })
+    }
+
+    /// Finish both files (MCAP summary and footer; CSV flush). Returns MCAP messages written.
+    pub fn finish(self) -> Result<u64, RecordError> {
+        let n = match self.recorder {
+            Some(r) => r.finish()?,
+            None => 0,
+        };
+        if let Some((path, w)) = self.csv {
+            w.finish().map_err(|source| RecordError::Csv { path, source })?;
+        }
+        Ok(n)
+    }
+}
+
+impl IngestSink for FileSink {
+    type Error = RecordError;
+
+    fn raw(&mut self, _input: usize, label: &str, time_s: f64, bytes: &[u8]) -> Result<(), RecordError> {
+        self.raw_chunks += 1;
+        if let Some(r) = self.recorder.as_mut() {
+            r.write_raw(label, time_s, bytes)?;
+        }
+        Ok(())
+    }
+
+    fn sample(&mut self, _input: usize, s: &Sample) -> Result<(), RecordError> {
+        self.samples += 1;
+        if let Some(r) = self.recorder.as_mut() {
+            r.write_sample(&sample_topic(s), s)?;
+        }
+        if let Some((path, w)) = self.csv.as_mut() {
+            w.write(s).map_err(|source| RecordError::Csv { path: path.clone(), source })?;
+        }
+        Ok(())
+    }
+
+    fn port_event(&mut self, _input: usize, label: &str, ev: &PortEvent) -> Result<(), RecordError> {
+        let Some(r) = self.recorder.as_mut() else { return Ok(()) };
+        let (time_s, event, reason) = match ev {
+            PortEvent::Lost { time_s, reason, .. } => (*time_s, "lost", Some(reason.as_str())),
+            PortEvent::Reopened { time_s, .. } => (*time_s, "reopened", None),
+            PortEvent::Data { .. } => return Ok(()),
+        };
+        let ch = r.channel("/ingest/events", &EVENT_SCHEMA)?;
+        r.write(ch, time_s, &EventMessage { time_s, input: label, event, reason })?;
+        Ok(())
+    }
+
+    fn checkpoint(&mut self) -> Result<(), RecordError> {
+        if let Some(r) = self.recorder.as_mut() {
+            r.flush()?;
+        }
+        if let Some((path, w)) = self.csv.as_mut() {
+            w.flush().map_err(|source| RecordError::Csv { path: path.clone(), source })?;
+        }
+        Ok(())
+    }
+}
