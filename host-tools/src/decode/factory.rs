@@ -2,7 +2,7 @@
 //! (`XxxDecoder::new(channel, motor)`, a [`SampleSource`]).
 
 use firmware_core::sample::{MotorConfig, Protocol};
-use firmware_core::stream::SampleSource;
+use firmware_core::stream::{SampleSource, fdr, kiss, vector, vesc};
 
 use super::DecodeError;
 
@@ -22,17 +22,16 @@ pub fn decoder_for(
     channel: u8,
     motor: MotorConfig,
 ) -> Result<BoxedSource, DecodeError> {
-    let _ = (channel, motor);
     match protocol {
-        Protocol::Kiss => not_yet(protocol),
+        Protocol::Kiss => Ok(Box::new(kiss::KissDecoder::new(channel, motor))),
         Protocol::HobbywingV4 => not_yet(protocol),
         Protocol::HobbywingV3 => not_yet(protocol),
         Protocol::XRotor => not_yet(protocol),
         Protocol::HobbywingV5 => not_yet(protocol),
-        Protocol::Vesc => not_yet(protocol),
-        Protocol::Vector => not_yet(protocol),
+        Protocol::Vesc => Ok(Box::new(vesc::VescDecoder::new(channel, motor))),
+        Protocol::Vector => Ok(Box::new(vector::VectorDecoder::new(channel, motor))),
         Protocol::Nmea => not_yet(protocol),
-        Protocol::Fdr => not_yet(protocol),
+        Protocol::Fdr => Ok(Box::new(fdr::FdrDecoder::new(channel, motor))),
         Protocol::Dshot => Err(DecodeError::NotAvailable {
             protocol: protocol.name(),
             reason: "DShot telemetry is edge timing on the DShot wire, not a byte capture",
