@@ -1,1 +1,286 @@
 //! End-to-end tests of `wigbench decode` (run the real binary on shipped data).
+//!
+//! Expected values come from `docs/reference/telemetry-formats.md` (section named at each
+//! assertion) and from the vector files' own comments.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn repo(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(path)
+}
+
+struct Run {
+    code: i32,
+    stdout: String,
+    stderr: String,
+}
+
+fn wigbench(args: &[&str]) -> Run {
+    let out = Command::new(env!("CARGO_BIN_EXE_wigbench"))
+        .args(args)
+        .output()
+        .expect("run wigbench");
+    Run {
+        code: out.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+fn decode(args: &[&str]) -> Run {
+    let mut all = vec!["decode"];
+    all.extend_from_slice(args);
+    wigbench(&all)
+}
+
+/// CSV rows as maps column -> cell.
+fn parse_rows(csv: &str) -> Vec<std::collections::HashMap<String, String>> {
+    let mut lines = csv.lines();
+    let header: Vec<String> = lines
+        .next()
+        .expect("header")
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    lines
+        .map(|l| {
+            header
+                .iter()
+                .cloned()
+                .zip(l.split(',').map(str::to_owned))
+                .collect()
+        })
+        .collect()
+}
+
+fn num(row: &std::collections::HashMap<String, String>, col: &str) -> f64 {
+    row[col]
+        .parse()
+        .unwrap_or_else(|_| panic!("{col} = {:?}", row[col]))
+}
+
+const HEADER: &str = "time_s,source,channel,erpm,rpm,voltage_v,current_a,temperature_c,consumption_mah,throttle,speed_mps";
+
+#[test]
+fn kiss_vectors_decode_to_the_documented_values() {
+    let path = repo("testdata/vectors/esc/kiss-blheli32.hex.txt");
+    let r = decode(&["--protocol", "kiss", path.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(r.stdout.lines().next(), Some(HEADER));
+    let rows = parse_rows(&r.stdout);
+    // The file holds 6 frames (its header comment, lines 4-9), all CRC-verified.
+    assert_eq!(rows.len(), 6);
+    assert!(
+        r.stderr.contains("6 frames accepted, 0 checksum errors"),
+        "{}",
+        r.stderr
+    );
+    // telemetry-formats.md §2: 21 04 FC 00 04 00 1A 00 00 B0 -> 33 °C, 12.76 V, 0.04 A, 26 mAh, 0 eRPM.
+    assert_eq!(num(&rows[0], "temperature_c"), 33.0);
+    assert_eq!(num(&rows[0], "voltage_v"), 12.76);
+    assert_eq!(num(&rows[0], "current_a"), 0.04);
+    assert_eq!(num(&rows[0], "consumption_mah"), 26.0);
+    assert_eq!(num(&rows[0], "erpm"), 0.0);
+    // §2: 21 04 D9 00 0E 00 1A 01 42 BA -> 12.41 V, 0.14 A, 32,200 eRPM (4,600 RPM at 14 poles).
+    assert_eq!(num(&rows[2], "voltage_v"), 12.41);
+    assert_eq!(num(&rows[2], "current_a"), 0.14);
+    assert_eq!(num(&rows[2], "erpm"), 32_200.0);
+    assert_eq!(num(&rows[2], "rpm"), 4_600.0);
+    // §2: 21 04 DA 00 0E 00 1A 01 31 82 -> 12.42 V, 30,500 eRPM.
+    assert_eq!(num(&rows[3], "voltage_v"), 12.42);
+    assert_eq!(num(&rows[3], "erpm"), 30_500.0);
+    for row in &rows {
+        assert_eq!(row["source"], "kiss");
+        assert_eq!(row["channel"], "0");
+        assert_eq!(row["time_s"], "", "the file has no timestamps");
+        assert_eq!(row["speed_mps"], "");
+    }
+}
+
+#[test]
+fn auto_detection_poles_channel_and_jsonl() {
+    let path = repo("testdata/vectors/esc/kiss-blheli32.hex.txt");
+    let r = decode(&[
+        "--poles",
+        "3=12",
+        "--channel",
+        "3",
+        "--format",
+        "jsonl",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stderr.contains("kiss (detected)"), "{}", r.stderr);
+    let lines: Vec<serde_json::Value> = r
+        .stdout
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 6);
+    // 32,200 eRPM at 12 poles = 32,200 / 6 RPM (telemetry-formats.md §2: RPM = eRPM / (poles/2)).
+    assert_eq!(lines[2]["erpm"], 32_200.0);
+    assert!((lines[2]["rpm"].as_f64().unwrap() - 32_200.0 / 6.0).abs() < 1e-9);
+    assert_eq!(lines[2]["channel"], 3);
+    assert!(lines[2]["speed_mps"].is_null());
+    assert!(lines[2]["time_s"].is_null());
+}
+
+#[test]
+fn vesc_vectors_decode() {
+    let path = repo("testdata/vectors/esc/vesc.hex.txt");
+    let r = decode(&["--protocol", "vesc", path.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let rows = parse_rows(&r.stdout);
+    // telemetry-formats.md §4: the real PyVESC#3 reply -> 27.6 °C, 0.06 A in, duty 0.272,
+    // rpm 9333 (electrical), 23.9 V.
+    let old = &rows[0];
+    assert_eq!(num(old, "erpm"), 9333.0);
+    assert_eq!(num(old, "voltage_v"), 23.9);
+    assert_eq!(num(old, "current_a"), 0.06);
+    assert_eq!(num(old, "temperature_c"), 27.6);
+    assert_eq!(num(old, "throttle"), 0.272);
+    // vesc.hex.txt (d): derived modern reply, eRPM 35000, Vin 22.3 V, I_in 8.50 A, 35.2 °C;
+    // 35000 eRPM / 7 pole pairs = 5000 RPM.
+    let new = &rows[1];
+    assert_eq!(num(new, "erpm"), 35_000.0);
+    assert_eq!(num(new, "rpm"), 5_000.0);
+    assert_eq!(num(new, "voltage_v"), 22.3);
+    assert_eq!(num(new, "current_a"), 8.5);
+}
+
+#[test]
+fn fdr_exports_decode_with_the_documented_rows() {
+    // telemetry-formats.md §1.6: t600-1.fdr has 692 rows at 100 ms; row 0 is the restart
+    // event (IsEvent 1, EventError 9); row 250: 25000 ms, 42.82 V, 19.40 A, RPM 26785;
+    // max RPM 28409. Event rows carry no sample, so 691 rows per channel (RPM and RPM2).
+    let path = repo("logs/eagletree/t600-1.fdr");
+    let r = decode(&[path.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stderr.contains("fdr (detected)"), "{}", r.stderr);
+    let rows = parse_rows(&r.stdout);
+    let ch0: Vec<_> = rows.iter().filter(|r| r["channel"] == "0").collect();
+    assert_eq!(ch0.len(), 691);
+    assert_eq!(rows.iter().filter(|r| r["channel"] == "1").count(), 691);
+    let row250 = ch0
+        .iter()
+        .find(|r| r["time_s"] == "25")
+        .expect("row at 25 s");
+    assert_eq!(num(row250, "voltage_v"), 42.82);
+    assert_eq!(num(row250, "current_a"), 19.4);
+    assert_eq!(num(row250, "rpm"), 26_785.0);
+    let max = ch0.iter().map(|r| num(r, "rpm")).fold(0.0, f64::max);
+    assert_eq!(max, 28_409.0);
+    // §1.6: multi-session-2.fdr row 1000: 100000 ms, 9.20 V, 0.12 A, Temp1 24.5, RPM 2866.
+    let path = repo("logs/eagletree/multi-session-2.fdr");
+    let r = decode(&["--protocol", "fdr", path.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let all = parse_rows(&r.stdout);
+    let row = all
+        .iter()
+        .find(|r| r["time_s"] == "100" && r["channel"] == "0")
+        .expect("row at 100 s");
+    assert_eq!(num(row, "voltage_v"), 9.2);
+    assert_eq!(num(row, "current_a"), 0.12);
+    assert_eq!(num(row, "temperature_c"), 24.5);
+    assert_eq!(num(row, "rpm"), 2866.0);
+    // §1.6: empty.fdr has no sessions and no rows.
+    let path = repo("logs/eagletree/empty.fdr");
+    let r = decode(&[path.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(r.stdout.trim(), HEADER);
+}
+
+/// Write `bytes` (frame starts at `times`) as a logic-analyser CSV at 115200 baud.
+fn logic_csv(frames: &[(f64, &[u8])]) -> String {
+    let mut s = String::from("Time [s],Value,Parity Error,Framing Error\n");
+    for (t, bytes) in frames {
+        for (i, b) in bytes.iter().enumerate() {
+            s.push_str(&format!(
+                "{:.7},0x{b:02X},,\n",
+                t + i as f64 * 10.0 / 115_200.0
+            ));
+        }
+    }
+    s
+}
+
+#[test]
+fn logic_analyser_csv_keeps_byte_times() {
+    // Two real frames from kiss-blheli32.hex.txt (lines 6 and 7), 32 ms apart (§2 auto telemetry).
+    let a: &[u8] = &[0x21, 0x04, 0xD9, 0x00, 0x0E, 0x00, 0x1A, 0x01, 0x42, 0xBA];
+    let b: &[u8] = &[0x21, 0x04, 0xDA, 0x00, 0x0E, 0x00, 0x1A, 0x01, 0x31, 0x82];
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("esc.csv");
+    std::fs::write(&path, logic_csv(&[(1.0, a), (1.032, b)])).unwrap();
+    let r = decode(&["--protocol", "kiss", path.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let rows = parse_rows(&r.stdout);
+    assert_eq!(rows.len(), 2);
+    assert_eq!(num(&rows[0], "time_s"), 1.0);
+    assert_eq!(num(&rows[1], "time_s"), 1.032);
+    assert_eq!(num(&rows[1], "erpm"), 30_500.0);
+    assert!(r.stderr.contains("logic-csv"), "{}", r.stderr);
+}
+
+#[test]
+fn bad_input_exits_2_naming_file_and_place() {
+    let dir = tempfile::tempdir().unwrap();
+    let hex = dir.path().join("bad.hex.txt");
+    std::fs::write(&hex, "21 04 FC 00 04 00 1A 00 00 B0\n21 04 ZZ\n").unwrap();
+    let r = decode(&["--protocol", "kiss", hex.to_str().unwrap()]);
+    assert_eq!(r.code, 2);
+    assert!(
+        r.stderr.contains("bad.hex.txt: line 2: bad token \"ZZ\""),
+        "{}",
+        r.stderr
+    );
+    // The frame before the error was still written (no data already decoded is lost).
+    assert_eq!(parse_rows(&r.stdout).len(), 1, "{}", r.stdout);
+
+    let csv = dir.path().join("bad.csv");
+    std::fs::write(
+        &csv,
+        "Time [s],Value,Parity Error,Framing Error\n0.1,0x21,,\n0.2,0x1FF,,\n",
+    )
+    .unwrap();
+    let r = decode(&["--protocol", "kiss", csv.to_str().unwrap()]);
+    assert_eq!(r.code, 2);
+    assert!(
+        r.stderr.contains("bad.csv: line 3: bad value \"0x1FF\""),
+        "{}",
+        r.stderr
+    );
+
+    let missing = dir.path().join("missing.bin");
+    let r = decode(&[missing.to_str().unwrap()]);
+    assert_eq!(r.code, 2);
+    assert!(
+        r.stderr.contains("missing.bin: cannot read"),
+        "{}",
+        r.stderr
+    );
+
+    // Nothing any decoder accepts: auto detection names the file.
+    let noise = dir.path().join("noise.bin");
+    std::fs::write(&noise, [0u8; 64]).unwrap();
+    let r = decode(&[noise.to_str().unwrap()]);
+    assert_eq!(r.code, 2);
+    assert!(
+        r.stderr.contains("noise.bin: cannot detect the protocol"),
+        "{}",
+        r.stderr
+    );
+
+    let r = decode(&["--protocol", "nope", noise.to_str().unwrap()]);
+    assert_eq!(r.code, 2);
+    assert!(
+        r.stderr.contains("expected auto or one of kiss"),
+        "{}",
+        r.stderr
+    );
+    let r = decode(&["--poles", "7", noise.to_str().unwrap()]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("--poles \"7\""), "{}", r.stderr);
+    assert!(!r.stderr.contains("panicked"));
+}

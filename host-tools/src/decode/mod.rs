@@ -5,8 +5,10 @@
 //! * [`detect_protocol`] (`--protocol auto`): the first [`AUTO_PREFIX_BYTES`] bytes of the
 //!   capture are fed to every available decoder; the winner is the decoder whose accepted
 //!   frames cover the most bytes (`bytes_in − bytes_skipped`), ties broken by more accepted
-//!   frames, then fewer checksum errors. A `.fdr` file is always the `.FDR` decoder. If no
-//!   decoder accepts a frame the file is rejected (exit 2).
+//!   frames, then fewer checksum errors; a decoder that yields no sample does not count. A
+//!   `.fdr` file (by extension or `--input-format fdr`) is always the `.FDR` decoder, and the
+//!   `.FDR` decoder is never chosen by content. If no decoder yields a sample the file is
+//!   rejected (exit 2).
 //! * [`decode_file`] streams one file through one decoder; samples already decoded are handed
 //!   to the sink before any later input error is returned.
 //!
@@ -184,15 +186,17 @@ pub fn detect_protocol(
     chunk.times.truncate(AUTO_PREFIX_BYTES);
     let mut best: Option<(Protocol, Score)> = None;
     let mut tried = Vec::new();
-    for p in BYTE_PROTOCOLS {
+    // `.FDR` is text whose every line is a "frame": only chosen by extension or --protocol.
+    for p in BYTE_PROTOCOLS.into_iter().filter(|&p| p != Protocol::Fdr) {
         let Ok(mut dec) = decoder_for(p, 0, MotorConfig::default()) else {
             continue;
         };
-        feed_chunk(dec.as_mut(), &chunk, &mut |_| {});
-        dec.flush(&mut |_| {});
+        let mut samples = 0u64;
+        feed_chunk(dec.as_mut(), &chunk, &mut |_| samples += 1);
+        dec.flush(&mut |_| samples += 1);
         let s = dec.stats();
         tried.push(format!("{} {} frames", p.name(), s.frames_accepted));
-        if s.frames_accepted == 0 {
+        if s.frames_accepted == 0 || samples == 0 {
             continue;
         }
         let score = (

@@ -85,13 +85,17 @@ fn parse_line(data: &[u8], chunk: &mut Chunk) -> Result<(), String> {
             tokens.next();
         }
     }
+    // A bad line contributes no bytes: check every token first.
+    let start = chunk.len();
     for token in tokens {
-        let b = hex_byte(token).ok_or_else(|| {
-            format!(
+        let Some(b) = hex_byte(token) else {
+            chunk.bytes.truncate(start);
+            chunk.times.truncate(start);
+            return Err(format!(
                 "bad token {:?}: expected a byte as 1-2 hex digits",
                 String::from_utf8_lossy(token)
-            )
-        })?;
+            ));
+        };
         chunk.push(b, time_s);
     }
     Ok(())
@@ -177,7 +181,14 @@ mod tests {
 
     #[test]
     fn bad_token_names_the_line() {
-        let e = read_all("21 04\n21 XZ\n").unwrap_err().to_string();
+        let mut r = HexReader::new(&b"21 04\n21 XZ\n"[..], Path::new("v.hex.txt"));
+        let mut chunk = Chunk::default();
+        let e = r.read_chunk(&mut chunk).unwrap_err().to_string();
+        assert_eq!(
+            chunk.bytes,
+            vec![0x21, 0x04],
+            "the good line is kept, the bad one dropped"
+        );
         assert!(e.starts_with("v.hex.txt: line 2: bad token \"XZ\""), "{e}");
         let e = read_all("1.2.3 21\n").unwrap_err().to_string();
         assert!(e.contains("line 1: bad timestamp"), "{e}");
