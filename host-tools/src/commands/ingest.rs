@@ -11,7 +11,7 @@ use firmware_core::calibration::Calibration;
 use firmware_core::sample::{MotorConfig, Protocol};
 use wigbench::decode::{MotorMap, decoder_for};
 use wigbench::ingest::record::FileSink;
-use wigbench::ingest::session::{InputStatus, LiveInput, StopReason, run_session};
+use wigbench::ingest::session::{InputStatus, LiveInput, SessionTiming, StopReason, run_session};
 use wigbench::ingest::{PortSpec, default_baud};
 use wigbench::vehicle::Vehicle;
 
@@ -52,6 +52,10 @@ pub struct Args {
     /// Stop after this long (`60s`, `2m`, `500ms`); default: until Ctrl-C / SIGTERM.
     #[arg(long, value_parser = parse_duration)]
     duration: Option<Duration>,
+    /// Keep retrying the first open of each port this long (`10s`): start ingest, then plug
+    /// the ESC in. Default: fail at once if a port is missing.
+    #[arg(long, value_parser = parse_duration, default_value = "0s")]
+    wait_for_ports: Duration,
     /// Live-view refresh interval in seconds.
     #[arg(long, default_value_t = 1.0)]
     status_interval: f64,
@@ -71,7 +75,10 @@ pub fn parse_duration(s: &str) -> Result<Duration, String> {
     } else {
         (s, 1.0)
     };
-    let v: f64 = num.trim().parse().map_err(|_| format!("{s:?} is not a duration like 60s, 2m or 500ms"))?;
+    let v: f64 = num
+        .trim()
+        .parse()
+        .map_err(|_| format!("{s:?} is not a duration like 60s, 2m or 500ms"))?;
     if !(v.is_finite() && v >= 0.0) {
         return Err(format!("{s:?} is not a duration like 60s, 2m or 500ms"));
     }
@@ -97,14 +104,23 @@ fn view(t: f64, status: &[InputStatus], cal: &Calibration, mfactor: f64, tty: bo
             s.samples_per_s,
             s.stats.checksum_errors,
             s.gaps,
-            if s.connected { "" } else { "  (port lost, reopening)" }
+            if s.connected {
+                ""
+            } else {
+                "  (port lost, reopening)"
+            }
         ));
     }
     let drag = thrust_total / mfactor;
     if tty {
         print!("\x1b[H\x1b[2J");
-        println!("wigbench ingest   t = {t:7.1} s   drag = {drag:.2} N  (Ctrl-C stops and keeps the recording)");
-        println!("{:<10} {:>4} {:>8} {:>9} {:>8} {:>7} {:>8} {:>7}", "input", "ch", "rpm", "thrust_n", "speed_mps", "fr/s", "crc_err", "gaps");
+        println!(
+            "wigbench ingest   t = {t:7.1} s   drag = {drag:.2} N  (Ctrl-C stops and keeps the recording)"
+        );
+        println!(
+            "{:<10} {:>4} {:>8} {:>9} {:>8} {:>7} {:>8} {:>7}",
+            "input", "ch", "rpm", "thrust_n", "speed_mps", "fr/s", "crc_err", "gaps"
+        );
         for l in lines {
             println!("{l}");
         }
@@ -138,13 +154,24 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut motors = MotorMap::default();
     if let Some(v) = &vehicle {
         for m in &v.motors {
-            motors.channels.insert(m.channel, MotorConfig { poles: m.poles, gear_ratio: m.gear_ratio });
+            motors.channels.insert(
+                m.channel,
+                MotorConfig {
+                    poles: m.poles,
+                    gear_ratio: m.gear_ratio,
+                },
+            );
         }
     }
     if let Some(p) = &args.poles {
         motors.apply_poles(p)?;
     }
-    let mfactor = args.mfactor.or(vehicle.as_ref().and_then(|v| v.drag.as_ref().map(|d| d.mfactor))).unwrap_or(0.98);
+    let mfactor = args
+        .mfactor
+        .or(vehicle
+            .as_ref()
+            .and_then(|v| v.drag.as_ref().map(|d| d.mfactor)))
+        .unwrap_or(0.98);
     if !(mfactor.is_finite() && mfactor > 0.0) {
         bail!("--mfactor must be a positive number");
     }
@@ -162,12 +189,20 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let stop = Arc::new(AtomicBool::new(false));
     {
         let stop = stop.clone();
-        ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed)).context("cannot install the Ctrl-C/SIGTERM handler")?;
+        ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed))
+            .context("cannot install the Ctrl-C/SIGTERM handler")?;
     }
     let tty = std::io::stdout().is_terminal();
     let cal = Calibration::thesis_line();
     let every = Duration::from_secs_f64(args.status_interval.max(0.05));
-    let result = run_session(inputs, &mut sink, stop, args.duration, every, |t, st| view(t, st, &cal, mfactor, tty));
+    let timing = SessionTiming {
+        duration: args.duration,
+        wait_for_ports: args.wait_for_ports,
+        status_every: every,
+    };
+    let result = run_session(inputs, &mut sink, stop, timing, |t, st| {
+        view(t, st, &cal, mfactor, tty)
+    });
     // Finish the files whatever happened: what was recorded is kept.
     let finished = sink.finish();
     let (reason, status) = result?;
@@ -183,7 +218,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     for s in &status {
         eprintln!(
             "  {}: {} bytes, {} samples, {} frames, {} checksum errors, {} skipped bytes, {} gaps",
-            s.label, s.bytes, s.samples, s.stats.frames_accepted, s.stats.checksum_errors, s.stats.bytes_skipped, s.gaps
+            s.label,
+            s.bytes,
+            s.samples,
+            s.stats.frames_accepted,
+            s.stats.checksum_errors,
+            s.stats.bytes_skipped,
+            s.gaps
         );
     }
     Ok(())

@@ -118,17 +118,21 @@ impl PortSpec {
         let (path, baud) = match tail.rsplit_once('@') {
             Some((p, b)) => (
                 p,
-                b.parse::<u32>()
-                    .ok()
-                    .filter(|b| *b > 0)
-                    .ok_or_else(|| format!("--input {spec:?}: baud {b:?} is not a positive integer"))?,
+                b.parse::<u32>().ok().filter(|b| *b > 0).ok_or_else(|| {
+                    format!("--input {spec:?}: baud {b:?} is not a positive integer")
+                })?,
             ),
             None => (tail, default_baud(protocol)),
         };
         if path.is_empty() {
             return Err(format!("--input {spec:?}: empty port path"));
         }
-        Ok(PortSpec { protocol, channel, path: path.to_owned(), baud })
+        Ok(PortSpec {
+            protocol,
+            channel,
+            path: path.to_owned(),
+            baud,
+        })
     }
 }
 
@@ -140,11 +144,22 @@ mod tests {
     #[test]
     fn port_specs() {
         let p = PortSpec::parse("kiss:1=/dev/ttyUSB0@57600", 0).unwrap();
-        assert_eq!((p.protocol, p.channel, p.path.as_str(), p.baud), (Protocol::Kiss, 1, "/dev/ttyUSB0", 57_600));
+        assert_eq!(
+            (p.protocol, p.channel, p.path.as_str(), p.baud),
+            (Protocol::Kiss, 1, "/dev/ttyUSB0", 57_600)
+        );
         let q = PortSpec::parse("hobbywing-v4=/dev/ttyACM0", 3).unwrap();
         assert_eq!((q.channel, q.baud), (3, 19_200));
-        assert!(PortSpec::parse("kiss:x=/dev/a", 0).unwrap_err().contains("channel"));
-        assert!(PortSpec::parse("foo=/dev/a", 0).unwrap_err().contains("unknown protocol"));
+        assert!(
+            PortSpec::parse("kiss:x=/dev/a", 0)
+                .unwrap_err()
+                .contains("channel")
+        );
+        assert!(
+            PortSpec::parse("foo=/dev/a", 0)
+                .unwrap_err()
+                .contains("unknown protocol")
+        );
         assert!(PortSpec::parse("/dev/a", 0).is_err());
     }
 }

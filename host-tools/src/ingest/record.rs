@@ -73,13 +73,24 @@ impl FileSink {
         let csv = match csv {
             None => None,
             Some(p) => {
-                let f = File::create(p).map_err(|source| RecordError::Csv { path: p.to_owned(), source })?;
+                let f = File::create(p).map_err(|source| RecordError::Csv {
+                    path: p.to_owned(),
+                    source,
+                })?;
                 let mut w = SampleWriter::new(BufWriter::new(f), OutputFormat::Csv);
-                w.header().map_err(|source| RecordError::Csv { path: p.to_owned(), source })?;
+                w.header().map_err(|source| RecordError::Csv {
+                    path: p.to_owned(),
+                    source,
+                })?;
                 Some((p.to_owned(), w))
             }
         };
-        Ok(FileSink { recorder, csv, samples: 0, raw_chunks: 0 })
+        Ok(FileSink {
+            recorder,
+            csv,
+            samples: 0,
+            raw_chunks: 0,
+        })
     }
 
     /// Finish both files (MCAP summary and footer; CSV flush). Returns MCAP messages written.
@@ -89,7 +100,8 @@ impl FileSink {
             None => 0,
         };
         if let Some((path, w)) = self.csv {
-            w.finish().map_err(|source| RecordError::Csv { path, source })?;
+            w.finish()
+                .map_err(|source| RecordError::Csv { path, source })?;
         }
         Ok(n)
     }
@@ -98,7 +110,13 @@ impl FileSink {
 impl IngestSink for FileSink {
     type Error = RecordError;
 
-    fn raw(&mut self, _input: usize, label: &str, time_s: f64, bytes: &[u8]) -> Result<(), RecordError> {
+    fn raw(
+        &mut self,
+        _input: usize,
+        label: &str,
+        time_s: f64,
+        bytes: &[u8],
+    ) -> Result<(), RecordError> {
         self.raw_chunks += 1;
         if let Some(r) = self.recorder.as_mut() {
             r.write_raw(label, time_s, bytes)?;
@@ -112,20 +130,39 @@ impl IngestSink for FileSink {
             r.write_sample(&sample_topic(s), s)?;
         }
         if let Some((path, w)) = self.csv.as_mut() {
-            w.write(s).map_err(|source| RecordError::Csv { path: path.clone(), source })?;
+            w.write(s).map_err(|source| RecordError::Csv {
+                path: path.clone(),
+                source,
+            })?;
         }
         Ok(())
     }
 
-    fn port_event(&mut self, _input: usize, label: &str, ev: &PortEvent) -> Result<(), RecordError> {
-        let Some(r) = self.recorder.as_mut() else { return Ok(()) };
+    fn port_event(
+        &mut self,
+        _input: usize,
+        label: &str,
+        ev: &PortEvent,
+    ) -> Result<(), RecordError> {
+        let Some(r) = self.recorder.as_mut() else {
+            return Ok(());
+        };
         let (time_s, event, reason) = match ev {
             PortEvent::Lost { time_s, reason, .. } => (*time_s, "lost", Some(reason.as_str())),
             PortEvent::Reopened { time_s, .. } => (*time_s, "reopened", None),
             PortEvent::Data { .. } => return Ok(()),
         };
         let ch = r.channel("/ingest/events", &EVENT_SCHEMA)?;
-        r.write(ch, time_s, &EventMessage { time_s, input: label, event, reason })?;
+        r.write(
+            ch,
+            time_s,
+            &EventMessage {
+                time_s,
+                input: label,
+                event,
+                reason,
+            },
+        )?;
         Ok(())
     }
 
@@ -134,7 +171,10 @@ impl IngestSink for FileSink {
             r.flush()?;
         }
         if let Some((path, w)) = self.csv.as_mut() {
-            w.flush().map_err(|source| RecordError::Csv { path: path.clone(), source })?;
+            w.flush().map_err(|source| RecordError::Csv {
+                path: path.clone(),
+                source,
+            })?;
         }
         Ok(())
     }

@@ -102,16 +102,46 @@ pub enum SessionError {
     Sink(Box<dyn std::error::Error + Send + Sync>),
 }
 
-/// Run a session until `duration` elapses or `stop` is set. `on_status` is called about every
-/// `status_every` with the current per-input status (for the live view).
+/// When and how long a session runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SessionTiming {
+    /// Stop after this long (`None`: until the stop flag).
+    pub duration: Option<Duration>,
+    /// How long to keep retrying the first open of each port (0: fail at once).
+    pub wait_for_ports: Duration,
+    /// Live-view and checkpoint interval.
+    pub status_every: Duration,
+}
+
+fn open_waiting(
+    path: &str,
+    baud: u32,
+    until: Instant,
+    stop: &AtomicBool,
+) -> Result<Box<dyn serialport::SerialPort>, port::OpenError> {
+    loop {
+        match port::open_port(path, baud) {
+            Ok(p) => return Ok(p),
+            Err(e) if Instant::now() >= until || stop.load(Ordering::Relaxed) => return Err(e),
+            Err(_) => std::thread::sleep(Duration::from_millis(50)),
+        }
+    }
+}
+
+/// Run a session until `timing.duration` elapses or `stop` is set. `on_status` is called
+/// about every `timing.status_every` with the current per-input status (for the live view).
 pub fn run_session<S: IngestSink>(
     inputs: Vec<LiveInput>,
     sink: &mut S,
     stop: Arc<AtomicBool>,
-    duration: Option<Duration>,
-    status_every: Duration,
+    timing: SessionTiming,
     mut on_status: impl FnMut(f64, &[InputStatus]),
 ) -> Result<(StopReason, Vec<InputStatus>), SessionError> {
+    let SessionTiming {
+        duration,
+        wait_for_ports,
+        status_every,
+    } = timing;
     let epoch = Instant::now();
     let (tx, rx) = mpsc::channel();
     let reader_stop = Arc::new(AtomicBool::new(false));
@@ -119,10 +149,16 @@ pub fn run_session<S: IngestSink>(
     let mut status: Vec<InputStatus> = Vec::new();
     let mut decoders = Vec::new();
     let mut bauds = Vec::new();
-    // Open every port before starting any reader: a bad path fails the session at once.
+    // Open every port before starting any reader: a bad path fails the session (at once, or
+    // after `wait_for_ports` for a port that is plugged in after the start).
     let mut opened = Vec::new();
     for inp in &inputs {
-        opened.push(port::open_port(&inp.path, inp.baud)?);
+        opened.push(open_waiting(
+            &inp.path,
+            inp.baud,
+            epoch + wait_for_ports,
+            &stop,
+        )?);
     }
     for (i, (inp, first)) in inputs.into_iter().zip(opened).enumerate() {
         let h = port::spawn_reader(
@@ -366,8 +402,11 @@ mod tests {
             inputs,
             &mut sink,
             stop,
-            Some(Duration::from_secs(20)),
-            Duration::from_millis(100),
+            SessionTiming {
+                duration: Some(Duration::from_secs(20)),
+                wait_for_ports: Duration::ZERO,
+                status_every: Duration::from_millis(100),
+            },
             |_, _| {},
         )
         .unwrap();
