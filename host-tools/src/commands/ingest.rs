@@ -200,7 +200,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         wait_for_ports: args.wait_for_ports,
         status_every: every,
     };
-    let result = run_session(inputs, &mut sink, stop, timing, |t, st| {
+    let result = run_session(inputs, &mut sink, stop, timing, |t, st, _| {
         view(t, st, &cal, mfactor, tty)
     });
     // Finish the files whatever happened: what was recorded is kept.

@@ -129,13 +129,14 @@ fn open_waiting(
 }
 
 /// Run a session until `timing.duration` elapses or `stop` is set. `on_status` is called
-/// about every `timing.status_every` with the current per-input status (for the live view).
+/// about every `timing.status_every` with the session time, the per-input status and the
+/// sink (for the live view).
 pub fn run_session<S: IngestSink>(
     inputs: Vec<LiveInput>,
     sink: &mut S,
     stop: Arc<AtomicBool>,
     timing: SessionTiming,
-    mut on_status: impl FnMut(f64, &[InputStatus]),
+    mut on_status: impl FnMut(f64, &[InputStatus], &S),
 ) -> Result<(StopReason, Vec<InputStatus>), SessionError> {
     let SessionTiming {
         duration,
@@ -272,7 +273,7 @@ pub fn run_session<S: IngestSink>(
                 *w = 0;
             }
             sink.checkpoint().map_err(sink_err)?;
-            on_status(epoch.elapsed().as_secs_f64(), &status);
+            on_status(epoch.elapsed().as_secs_f64(), &status, sink);
             next_status = now + status_every;
         }
     };
@@ -407,7 +408,7 @@ mod tests {
                 wait_for_ports: Duration::ZERO,
                 status_every: Duration::from_millis(100),
             },
-            |_, _| {},
+            |_, _, _| {},
         )
         .unwrap();
         let (written, _master) = writer.join().unwrap();

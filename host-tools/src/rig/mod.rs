@@ -10,4 +10,5 @@
 //! `wigbench calib fit` reads (`rpm,thrust_n,...`).
 
 pub mod loadcell;
+pub mod record;
 pub mod steps;
