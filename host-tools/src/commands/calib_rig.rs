@@ -112,8 +112,12 @@ fn force_scale(units: &str, loadcell: Option<&std::path::Path>) -> anyhow::Resul
     Ok(match (unit.newtons_per_unit(), loadcell) {
         (Some(k), None) => ForceScale::Unit(k),
         (None, Some(p)) => ForceScale::Counts(LoadCellCal::load(p)?),
-        (Some(_), Some(_)) => bail!("--loadcell is for raw counts: use --thrust-units counts with it"),
-        (None, None) => bail!("--thrust-units counts needs --loadcell cell.toml (from `wigbench calib loadcell`)"),
+        (Some(_), Some(_)) => {
+            bail!("--loadcell is for raw counts: use --thrust-units counts with it")
+        }
+        (None, None) => bail!(
+            "--thrust-units counts needs --loadcell cell.toml (from `wigbench calib loadcell`)"
+        ),
     })
 }
 
@@ -121,7 +125,10 @@ fn force_scale(units: &str, loadcell: Option<&std::path::Path>) -> anyhow::Resul
 pub fn run_record(args: RecordArgs) -> anyhow::Result<PathBuf> {
     let protocol = Protocol::from_name(&args.protocol)
         .with_context(|| format!("--protocol {:?}: unknown protocol", args.protocol))?;
-    let motor = MotorConfig { poles: args.poles, gear_ratio: 1.0 };
+    let motor = MotorConfig {
+        poles: args.poles,
+        gear_ratio: 1.0,
+    };
     if motor.mechanical_rpm(1.0).is_none() {
         bail!("--poles {}: pole counts are even numbers >= 2", args.poles);
     }
@@ -170,7 +177,13 @@ pub fn run_record(args: RecordArgs) -> anyhow::Result<PathBuf> {
     let result = run_session(inputs, &mut sink, stop, timing, |t, st, sink| {
         let rpm = st[0].last.and_then(|s| s.rpm);
         // The current step: the detector run over the last 30 s of points.
-        let recent: Vec<_> = sink.points.iter().rev().take_while(|p| t - p.0 < 30.0).copied().collect();
+        let recent: Vec<_> = sink
+            .points
+            .iter()
+            .rev()
+            .take_while(|p| t - p.0 < 30.0)
+            .copied()
+            .collect();
         let recent: Vec<_> = recent.into_iter().rev().collect();
         let step = detect_steps(&recent, &cfg).pop();
         let line = format!(
@@ -189,13 +202,26 @@ pub fn run_record(args: RecordArgs) -> anyhow::Result<PathBuf> {
             println!("{line}");
         }
     });
-    let (lines, bad, unpaired, last_bad) = (sink.lines, sink.bad_lines, sink.unpaired, sink.last_bad_line.clone());
+    let (lines, bad, unpaired, last_bad) = (
+        sink.lines,
+        sink.bad_lines,
+        sink.unpaired,
+        sink.last_bad_line.clone(),
+    );
     // Whatever stopped the session, keep what was recorded.
     let finished = sink.finish();
     let session = result;
     let (points, _) = finished?;
     let mut meta = vec![
-        ("source".into(), format!("wigbench calib record, esc {} ({}), load cell {}", args.esc_port, protocol.name(), args.thrust_port)),
+        (
+            "source".into(),
+            format!(
+                "wigbench calib record, esc {} ({}), load cell {}",
+                args.esc_port,
+                protocol.name(),
+                args.thrust_port
+            ),
+        ),
         ("poles".into(), args.poles.to_string()),
     ];
     meta.extend(air_density_metadata(args.air_temp_c, args.air_pressure_pa));
@@ -217,12 +243,17 @@ pub fn run_record(args: RecordArgs) -> anyhow::Result<PathBuf> {
         println!("  last unreadable line: {b}");
     }
     if let Some(d) = analysis.zero_drift_n {
-        println!("  load-cell zero drift {d:+.4} N between the first and last zero step (removed linearly)");
+        println!(
+            "  load-cell zero drift {d:+.4} N between the first and last zero step (removed linearly)"
+        );
     }
     if let Some(h) = analysis.max_hysteresis_n {
         println!("  largest up/down hysteresis {h:.4} N");
     }
-    println!("  {:>8} {:>7} {:>10} {:>9} {:>7} {:>9} {}", "rpm", "rpm_se", "thrust_n", "thrust_se", "n", "drift_rpm", "sweep");
+    println!(
+        "  {:>8} {:>7} {:>10} {:>9} {:>7} {:>9} {}",
+        "rpm", "rpm_se", "thrust_n", "thrust_se", "n", "drift_rpm", "sweep"
+    );
     for s in &analysis.steps {
         println!(
             "  {:>8.0} {:>7.1} {:>10.4} {:>9.4} {:>7} {:>9.1} {}",
@@ -274,7 +305,10 @@ fn parse_mass_kg(s: &str) -> anyhow::Result<f64> {
     } else {
         (t, 1.0)
     };
-    let v: f64 = num.trim().parse().with_context(|| format!("--known-mass {s:?}: expected a mass like 1.000kg"))?;
+    let v: f64 = num
+        .trim()
+        .parse()
+        .with_context(|| format!("--known-mass {s:?}: expected a mass like 1.000kg"))?;
     if !(v.is_finite() && v > 0.0) {
         bail!("--known-mass {s:?} must be positive");
     }
@@ -295,7 +329,13 @@ pub fn run_loadcell(args: LoadcellArgs) -> anyhow::Result<()> {
     let mut n = 0u64;
     while values.len() < args.samples.max(1) {
         if start.elapsed() > args.timeout {
-            bail!("{}: only {} readings in {:?} (wanted {})", args.port, values.len(), args.timeout, args.samples);
+            bail!(
+                "{}: only {} readings in {:?} (wanted {})",
+                args.port,
+                values.len(),
+                args.timeout,
+                args.samples
+            );
         }
         line.clear();
         match reader.read_line(&mut line) {
@@ -312,12 +352,20 @@ pub fn run_loadcell(args: LoadcellArgs) -> anyhow::Result<()> {
     }
     let mean = values.iter().sum::<f64>() / values.len() as f64;
     if args.tare {
-        let cal = LoadCellCal { tare_counts: mean, scale_n_per_count: 1.0 };
+        let cal = LoadCellCal {
+            tare_counts: mean,
+            scale_n_per_count: 1.0,
+        };
         cal.save(&args.out)?;
-        println!("tare {mean:.3} counts from {} readings -> {} (scale still 1 N/count: run --known-mass next)", values.len(), args.out.display());
+        println!(
+            "tare {mean:.3} counts from {} readings -> {} (scale still 1 N/count: run --known-mass next)",
+            values.len(),
+            args.out.display()
+        );
     } else if let Some(m) = &args.known_mass {
         let kg = parse_mass_kg(m)?;
-        let old = LoadCellCal::load(&args.out).with_context(|| "--known-mass needs the tare file from --tare first")?;
+        let old = LoadCellCal::load(&args.out)
+            .with_context(|| "--known-mass needs the tare file from --tare first")?;
         let cal = LoadCellCal::from_known_mass(old.tare_counts, mean, kg)?;
         cal.save(&args.out)?;
         println!(
