@@ -1,1 +1,0 @@
-//! hobbywing_v4 streaming framer (work in progress).
