@@ -5,7 +5,8 @@
 //! # Resync rules
 //! * **V4-R1 sync.** A frame starts at 0x9B; any other byte is skipped.
 //! * **V4-R2 info frame.** `9B 9B` with byte 4 = 0x01 and byte 12 = 0xB9 is a 13-byte info
-//!   frame (otherwise the bytes are tried as a data frame).
+//!   frame, if confirmed (V4-R4); otherwise the bytes are tried as a data frame (a data frame
+//!   with counter 0x9Bxxxx, throttle 0x01xx and voltage ADC 0xxB9 has that shape too).
 //! * **V4-R3 data frame.** 19 bytes whose 10-bit throttle/PWM and 12-bit ADC fields are in
 //!   range ([`DataRepr::is_plausible`]); a single 0xB9 after it is the idle-rate trailer and
 //!   belongs to the frame (20 bytes). Implausible: `frames_rejected`, skip one byte.
@@ -77,7 +78,12 @@ impl SyncFormat for V4Format {
                 return Verdict::NeedMore;
             };
             if let Ok(i) = InfoFrame::new_checked(head).and_then(|f| InfoRepr::parse(&f)) {
-                return confirm(buf, INFO_LEN, end_of_burst, V4Frame::Info(i));
+                match confirm(buf, INFO_LEN, end_of_burst, V4Frame::Info(i)) {
+                    // Unconfirmed: a data frame whose counter, throttle and voltage bytes
+                    // happen to look like an info frame; try it as data below.
+                    Verdict::Reject => {}
+                    v => return v,
+                }
             }
         }
         let Some(head) = buf.get(..DATA_LEN) else {

@@ -91,3 +91,21 @@ fn decoder_without_info_frame_gives_no_voltage() {
     crate::stream::SampleSource::flush(&mut d, &mut |s| out.push(s));
     assert!((out[0].voltage_v.unwrap() - 11.88).abs() < 0.005);
 }
+
+#[test]
+fn v4_r2_info_shaped_data_frame_is_data() {
+    // Counter 0x9B0000, throttle 0x0100, V-ADC 0x02B9: bytes 1, 4, 12 = 9B, 01, B9.
+    let d = DataRepr {
+        counter: 0x9B_0000,
+        throttle: 0x100,
+        voltage_adc: 0x2B9,
+        ..Default::default()
+    };
+    let mut b = [0u8; 19];
+    d.emit(&mut b).unwrap();
+    assert_eq!((b[1], b[4], b[12]), (0x9B, 0x01, 0xB9));
+    let (frames, st) = run(&[&b[..], &RUN].concat());
+    assert_eq!(frames.len(), 2);
+    assert_eq!(frames[0].frame, V4Frame::Data(d));
+    assert_eq!(st.frames_rejected, 0);
+}
