@@ -1,9 +1,14 @@
 //! The KISS framer's chunk fast path: locked, back-to-back telemetry decoded straight from
-//! the caller's slice. Four frames are checked per step with four independent CRC-8 chains
-//! (the table lookups of one frame depend on each other; four chains keep the core busy).
-//! Produces exactly what the byte-wise rules R2 would: it only runs when the framer is locked
-//! with nothing buffered or queued, accepts only candidate windows, and stops at the first
-//! window that is not one (the byte-wise state machine then takes over from that byte).
+//! the caller's slice, without copying. Eight frames are checked per step with eight
+//! independent CRC-8 chains through the 256-entry table (the nine lookups of one frame depend
+//! on each other; eight chains keep the core's load ports busy instead of waiting on load
+//! latency), the plausibility test is branch-free, and counters are added once per call.
+//! (Per-position tables, which make the nine lookups independent, measured slower here: nine
+//! 256-byte tables compete for L1.)
+//!
+//! It produces exactly what the byte-wise rule R2 would: it only runs when the framer is
+//! locked with nothing buffered or queued, accepts only candidate windows, and stops at the
+//! first window that is not one (the byte-wise state machine then takes over from that byte).
 
 use super::{KissFrame, KissFramer, candidate};
 use crate::checksum::CRC8_07_TABLE;
@@ -11,20 +16,34 @@ use crate::stream::Framed;
 use crate::wire::kiss::{TELEMETRY_LEN, TelemetryRepr};
 
 const L: usize = TELEMETRY_LEN;
+const LANES: usize = 8;
 
 #[inline(always)]
-fn crc4(c: &[u8; 4 * L]) -> [u8; 4] {
+fn crc_lanes(c: &[u8; LANES * L]) -> [u8; LANES] {
     let t = &CRC8_07_TABLE;
-    let (mut a, mut b, mut d, mut e) = (0u8, 0u8, 0u8, 0u8);
+    let mut crc = [0u8; LANES];
     let mut i = 0;
     while i < L - 1 {
-        a = t[(a ^ c[i]) as usize];
-        b = t[(b ^ c[L + i]) as usize];
-        d = t[(d ^ c[2 * L + i]) as usize];
-        e = t[(e ^ c[3 * L + i]) as usize];
+        let mut k = 0;
+        while k < LANES {
+            crc[k] = t[(crc[k] ^ c[k * L + i]) as usize];
+            k += 1;
+        }
         i += 1;
     }
-    [a, b, d, e]
+    crc
+}
+
+#[inline(always)]
+fn lane(c: &[u8; LANES * L], k: usize) -> TelemetryRepr {
+    let w = |i: usize| c.get(k * L + i).copied().unwrap_or(0);
+    TelemetryRepr {
+        temperature_raw: w(0),
+        voltage_raw: u16::from_be_bytes([w(1), w(2)]),
+        current_raw: u16::from_be_bytes([w(3), w(4)]),
+        consumption_mah: u16::from_be_bytes([w(5), w(6)]),
+        erpm_div100: u16::from_be_bytes([w(7), w(8)]),
+    }
 }
 
 /// Decode as many whole candidate frames from the front of `bytes` as possible; returns the
@@ -34,46 +53,50 @@ pub(super) fn run(
     bytes: &[u8],
     on_frame: &mut impl FnMut(Framed<KissFrame>),
 ) -> usize {
-    let mut used = 0;
-    let mut quads = bytes.chunks_exact(4 * L);
-    'quad: for q in &mut quads {
-        let Ok(q) = <&[u8; 4 * L]>::try_from(q) else {
+    let base = framer.base;
+    let mut used = 0usize;
+    for block in bytes.chunks_exact(LANES * L) {
+        let Ok(block) = <&[u8; LANES * L]>::try_from(block) else {
             break;
         };
-        let crcs = crc4(q);
-        let mut reprs = [TelemetryRepr::default(); 4];
-        for (k, repr) in reprs.iter_mut().enumerate() {
-            let Some(w) = q
-                .get(k * L..(k + 1) * L)
-                .and_then(|w| <&[u8; L]>::try_from(w).ok())
-            else {
-                break 'quad;
-            };
-            let r = TelemetryRepr::from_bytes_unchecked_crc(w);
-            if crcs[k] != w[L - 1] || !r.is_plausible() {
-                break 'quad;
-            }
-            *repr = r;
+        let crcs = crc_lanes(block);
+        let mut reprs = [TelemetryRepr::default(); LANES];
+        let mut ok = true;
+        for (k, r) in reprs.iter_mut().enumerate() {
+            *r = lane(block, k);
+            let carried = block.get(k * L + L - 1).copied().unwrap_or(0);
+            ok &= (crcs[k] == carried) & r.is_plausible();
         }
-        for r in reprs {
-            framer.accept_fast(r, on_frame);
+        if !ok {
+            break;
         }
-        used += 4 * L;
+        for (k, r) in reprs.into_iter().enumerate() {
+            on_frame(Framed {
+                frame: KissFrame::Telemetry(r),
+                offset: base.saturating_add((used + k * L) as u64),
+                time_s: None,
+            });
+        }
+        used += LANES * L;
     }
-    // Up to three single frames after the last whole quad (or where a quad failed).
-    let mut singles = bytes.get(used..).unwrap_or(&[]).chunks_exact(L);
-    for w in &mut singles {
+    // Single frames after the last whole block (or from where a block failed).
+    for w in bytes.get(used..).unwrap_or(&[]).chunks_exact(L) {
         let Ok(w) = <&[u8; L]>::try_from(w) else {
             break;
         };
-        match candidate(w) {
-            Ok(r) => {
-                framer.accept_fast(r, on_frame);
-                used += L;
-            }
-            Err(_) => break,
-        }
+        let Ok(r) = candidate(w) else {
+            break;
+        };
+        on_frame(Framed {
+            frame: KissFrame::Telemetry(r),
+            offset: base.saturating_add(used as u64),
+            time_s: None,
+        });
+        used += L;
     }
-    framer.stats.bytes_in = framer.stats.bytes_in.saturating_add(used as u64);
+    let n = used as u64;
+    framer.base = base.saturating_add(n);
+    framer.stats.bytes_in = framer.stats.bytes_in.saturating_add(n);
+    framer.stats.frames_accepted = framer.stats.frames_accepted.saturating_add(n / L as u64);
     used
 }

@@ -419,18 +419,6 @@ impl KissFramer {
         self.process(false);
     }
 
-    /// Accept a telemetry frame decoded by the fast path (buffer empty, locked).
-    fn accept_fast(&mut self, r: TelemetryRepr, on_frame: &mut impl FnMut(Framed<KissFrame>)) {
-        let offset = self.base;
-        self.base = self.base.saturating_add(TELEMETRY_LEN as u64);
-        self.stats.frames_accepted = self.stats.frames_accepted.saturating_add(1);
-        on_frame(Framed {
-            frame: KissFrame::Telemetry(r),
-            offset,
-            time_s: None,
-        });
-    }
-
     fn drain(&mut self, on_frame: &mut impl FnMut(Framed<KissFrame>)) {
         while let Some(f) = self.queue.pop_front() {
             on_frame(f);

@@ -244,16 +244,16 @@ impl TelemetryRepr {
     /// bytes, and ten 0x00 bytes carry a valid CRC).
     #[inline]
     pub fn is_plausible(&self) -> bool {
-        if *self == TelemetryRepr::default() {
-            return false;
-        }
+        // Non-short-circuit `&`/`|`: no branches, so the framer's fast path stays straight-line.
         let t = self.temperature_raw;
+        let not_zero = *self != TelemetryRepr::default();
         let temp_ok =
-            t < limits::TEMPERATURE_MAX_C || (t as i8) >= limits::TEMPERATURE_MIN_SIGNED_C;
-        temp_ok
-            && (self.voltage_raw < limits::VOLTAGE_MAX_RAW || self.voltage_raw == SATURATED)
-            && (self.current_raw < limits::CURRENT_MAX_RAW || self.current_raw == SATURATED)
-            && self.erpm_div100 < limits::ERPM_DIV100_MAX
+            (t < limits::TEMPERATURE_MAX_C) | ((t as i8) >= limits::TEMPERATURE_MIN_SIGNED_C);
+        let volt_ok =
+            (self.voltage_raw < limits::VOLTAGE_MAX_RAW) | (self.voltage_raw == SATURATED);
+        let curr_ok =
+            (self.current_raw < limits::CURRENT_MAX_RAW) | (self.current_raw == SATURATED);
+        not_zero & temp_ok & volt_ok & curr_ok & (self.erpm_div100 < limits::ERPM_DIV100_MAX)
     }
 
     /// Temperature, °C, unsigned reading (KISS, BLHeli_32).
