@@ -1,1 +1,0 @@
-//! nmea wire format (work in progress).
