@@ -607,7 +607,8 @@ impl Payload {
 /// Write a whole request packet for `payload` into `out` (e.g. `02 01 04 40 84 03` for
 /// [`Payload::GetValuesRequest`]); returns the bytes written.
 pub fn emit_packet(payload: &Payload, out: &mut [u8]) -> Result<usize, WireError> {
-    let mut tmp = [0u8; CURRENT_PAYLOAD_LEN];
+    // the longest payload here: a SELECTIVE reply with every field (78 bytes)
+    let mut tmp = [0u8; 5 + CURRENT_PAYLOAD_LEN - 1];
     let n = payload.emit(&mut tmp)?;
     super::PacketRepr { payload: &tmp[..n] }.emit(out)
 }
@@ -633,6 +634,24 @@ mod tests {
             &out[..n],
             &[0x02, 0x05, 0x32, 0x00, 0x00, 0x01, 0x89, 0x7B, 0xFD, 0x03]
         );
+    }
+
+    #[test]
+    fn full_selective_reply_fits_emit_packet() {
+        // every field Some: a current-layout reply of zeros
+        let mut p = [0u8; CURRENT_PAYLOAD_LEN];
+        p[0] = COMM_GET_VALUES;
+        let Ok(Payload::GetValues(values)) = Payload::parse(&p) else {
+            panic!("74 zero bytes after id 4 are a current-layout reply")
+        };
+        let sel = Payload::Selective {
+            mask: MASK_ALL,
+            values,
+        };
+        let mut out = [0u8; 90];
+        assert_eq!(emit_packet(&sel, &mut out), Ok(78 + 5));
+        let packet = super::super::Packet::new_checked(&out[..83]).unwrap();
+        assert_eq!(Payload::parse(packet.payload()), Ok(sel));
     }
 
     #[test]
