@@ -1,10 +1,11 @@
 //! Bidirectional DShot: the vectors of telemetry-formats.md §5 and
 //! `testdata/vectors/esc/derived-other.hex.txt` lines 16-21 (derived, not captured), plus
 //! exhaustive round trips over all 4096 values.
-use firmware_core::sample::MotorConfig;
+use firmware_core::sample::{MotorConfig, Protocol};
 use firmware_core::wire::WireError;
 use firmware_core::wire::dshot::{
-    DshotTelemetry, FrozenDetector, TelemetryWord, gcr_decode, gcr_encode, gcr_from_run_lengths,
+    DshotDecoder, DshotTelemetry, FrozenDetector, TelemetryWord, gcr_decode, gcr_encode,
+    gcr_from_run_lengths,
 };
 
 #[test]
@@ -125,4 +126,44 @@ fn frozen_value_is_flagged_at_zero_throttle() {
     // the stopped value is never stale
     let stop = TelemetryWord::from_value(0xFFF);
     assert!((0..10).all(|_| !d.update(&stop, true)));
+}
+
+#[test]
+fn decoder_keeps_edt_out_of_the_rpm_path() {
+    // The §5 vectors interleaved as AM32 sends them: eRPM, temperature, eRPM, voltage, current,
+    // stopped, plus one corrupted word (0xB511: bad check nibble) and one zero period.
+    let mut d = DshotDecoder::new(1, MotorConfig::default());
+    let words = [0xB510u16, 0x223C, 0x5F41, 0x443C, 0x60C5, 0xFFF0, 0xB511];
+    let samples: Vec<_> = words
+        .iter()
+        .enumerate()
+        .filter_map(|(i, &w)| d.push_word(w, Some(i as f64 * 1e-3)))
+        .collect();
+    assert_eq!(samples.len(), 6);
+    assert!(
+        samples
+            .iter()
+            .all(|s| s.source == Protocol::Dshot && s.channel == 1)
+    );
+    let rpm: Vec<Option<f64>> = samples.iter().map(|s| s.rpm.map(f64::round)).collect();
+    assert_eq!(
+        rpm,
+        [Some(795.0), None, Some(4286.0), None, None, Some(0.0)]
+    );
+    assert_eq!(samples[1].temperature_c, Some(35.0));
+    assert_eq!(samples[3].voltage_v, Some(16.75));
+    assert_eq!(samples[4].current_a, Some(12.0));
+    assert_eq!(samples[2].time_s, Some(0.002));
+    assert_eq!(d.push_gcr(TelemetryWord::from_value(0).gcr(), None), None);
+    assert_eq!(d.push_gcr(0, None), None);
+    let s = d.stats();
+    assert_eq!(
+        (
+            s.bytes_in,
+            s.frames_accepted,
+            s.checksum_errors,
+            s.frames_rejected
+        ),
+        (9, 6, 2, 1)
+    );
 }

@@ -17,8 +17,13 @@
 //! so they never reach the RPM path. [`FrozenDetector`] flags the AM32 "frozen period" fault
 //! (`am32-firmware/AM32#406`: the last period keeps being sent after the motor stopped).
 //!
+//! [`DshotDecoder`] maps words to [`Sample`]s for one motor channel (DShot words are not a byte
+//! stream, so it takes words rather than implementing `stream::SampleSource`).
+//!
 //! Units: µs, eRPM (rev/min electrical), °C, V, A. No function here panics on any input.
 
+use crate::sample::{MotorConfig, Protocol, Sample};
+use crate::stream::FramerStats;
 use crate::wire::WireError;
 
 /// GCR code of each nibble (5 bits), §5.
@@ -334,6 +339,73 @@ impl FrozenDetector {
             self.repeats = 1;
         }
         self.repeats >= self.limit
+    }
+}
+
+/// Telemetry words of one motor → [`Sample`]s: eRPM frames give `erpm` and the mechanical
+/// `rpm` from the channel's [`MotorConfig`] (stopped = 0), EDT temperature/voltage/current give
+/// a sample with only that field, debug/state frames give none. Counters: `frames_accepted`,
+/// `checksum_errors` (bad GCR code or check nibble), `frames_rejected` (zero period);
+/// `bytes_in` counts words.
+#[derive(Debug, Clone)]
+pub struct DshotDecoder {
+    channel: u8,
+    motor: MotorConfig,
+    stats: FramerStats,
+}
+
+impl DshotDecoder {
+    /// A decoder for motor `channel`.
+    pub fn new(channel: u8, motor: MotorConfig) -> DshotDecoder {
+        DshotDecoder {
+            channel,
+            motor,
+            stats: FramerStats::default(),
+        }
+    }
+
+    /// Decode one 20-bit GCR word received at `time_s`.
+    pub fn push_gcr(&mut self, gcr20: u32, time_s: Option<f64>) -> Option<Sample> {
+        self.stats.bytes_in = self.stats.bytes_in.saturating_add(1);
+        match gcr_decode(gcr20) {
+            Ok(word) => self.word(word, time_s),
+            Err(_) => {
+                self.stats.checksum_errors = self.stats.checksum_errors.saturating_add(1);
+                None
+            }
+        }
+    }
+
+    /// Decode one 16-bit word (already GCR-decoded) received at `time_s`.
+    pub fn push_word(&mut self, word: u16, time_s: Option<f64>) -> Option<Sample> {
+        self.stats.bytes_in = self.stats.bytes_in.saturating_add(1);
+        self.word(word, time_s)
+    }
+
+    fn word(&mut self, word: u16, time_s: Option<f64>) -> Option<Sample> {
+        let Ok(w) = TelemetryWord::new_checked(word) else {
+            self.stats.checksum_errors = self.stats.checksum_errors.saturating_add(1);
+            return None;
+        };
+        let Ok(t) = DshotTelemetry::parse(&w) else {
+            self.stats.frames_rejected = self.stats.frames_rejected.saturating_add(1);
+            return None;
+        };
+        self.stats.frames_accepted = self.stats.frames_accepted.saturating_add(1);
+        let mut s = Sample::new(Protocol::Dshot, self.channel);
+        s.time_s = time_s;
+        if let Some(erpm) = t.erpm() {
+            return Some(s.with_erpm(erpm, &self.motor));
+        }
+        s.temperature_c = t.temperature_c();
+        s.voltage_v = t.voltage_v();
+        s.current_a = t.current_a();
+        (s.temperature_c.is_some() || s.voltage_v.is_some() || s.current_a.is_some()).then_some(s)
+    }
+
+    /// Counters so far.
+    pub fn stats(&self) -> FramerStats {
+        self.stats
     }
 }
 
