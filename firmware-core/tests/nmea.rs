@@ -504,5 +504,13 @@ proptest! {
         }
         prop_assert_eq!(&a, &b);
         prop_assert_eq!(one.stats(), chunked.stats());
+        // the decoders' bulk feed gives the same samples as byte-by-byte push
+        let mut d1 = NmeaDecoder::new(0, MotorConfig::default());
+        let mut d2 = NmeaDecoder::new(0, MotorConfig::default());
+        let (mut s1, mut s2) = (Vec::new(), Vec::new());
+        for &x in &stream { d1.push(x, None, &mut |s| s1.push(s)); }
+        for ch in stream.chunks(13) { d2.feed(ch, &mut |s| s2.push(s)); }
+        prop_assert_eq!(s1, s2);
+        prop_assert_eq!(d1.stats(), d2.stats());
     }
 }

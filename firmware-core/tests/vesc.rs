@@ -464,10 +464,11 @@ proptest! {
         let mut d1 = VescDecoder::new(0, MotorConfig::default());
         let mut d2 = VescDecoder::new(0, MotorConfig::default());
         let (mut s1, mut s2) = (Vec::new(), Vec::new());
-        d1.feed(&stream, &mut |s| s1.push(s));
+        for &b in &stream { d1.push(b, None, &mut |s| s1.push(s)); }
         d1.flush(&mut |s| s1.push(s));
         for ch in stream.chunks(7) { d2.feed(ch, &mut |s| s2.push(s)); }
         d2.flush(&mut |s| s2.push(s));
         prop_assert_eq!(s1, s2);
+        prop_assert_eq!(d1.stats(), d2.stats());
     }
 }

@@ -173,6 +173,38 @@ impl Framer for NmeaFramer {
         }
     }
 
+    /// Same result as pushing every byte without a time, faster: runs of plain printable
+    /// bytes inside a sentence are copied in bulk, bytes before a `$` skipped in bulk.
+    fn feed<F: FnMut(Framed<NmeaFrame>)>(&mut self, bytes: &[u8], mut on_frame: F) {
+        let mut rest = bytes;
+        while let Some((&first, tail)) = rest.split_first() {
+            let n = if self.len == 0 {
+                let n = rest.iter().position(|&b| b == b'$').unwrap_or(rest.len());
+                self.skip(n);
+                n
+            } else {
+                let room = MAX_LINE_LEN - 1 - self.len;
+                let n = rest
+                    .iter()
+                    .take(room)
+                    .position(|&b| !(0x20..=0x7E).contains(&b) || b == b'$')
+                    .unwrap_or(room.min(rest.len()));
+                self.buf[self.len..self.len + n].copy_from_slice(&rest[..n]);
+                self.len += n;
+                n
+            };
+            if n > 0 {
+                self.stats.bytes_in = self.stats.bytes_in.saturating_add(n as u64);
+                rest = &rest[n..];
+                continue;
+            }
+            if let Some(f) = self.push(first, None) {
+                on_frame(f);
+            }
+            rest = tail;
+        }
+    }
+
     fn flush(&mut self) -> Option<Framed<NmeaFrame>> {
         self.skip(self.len);
         self.len = 0;
@@ -188,32 +220,21 @@ impl Framer for NmeaFramer {
 #[derive(Debug, Clone)]
 pub struct NmeaDecoder {
     framer: NmeaFramer,
+    map: Mapper,
+}
+
+/// Time-of-day state of a [`NmeaDecoder`] (apart from the framer so a bulk `feed` can borrow
+/// both).
+#[derive(Debug, Clone)]
+struct Mapper {
     channel: u8,
     last_tod: Option<f64>,
     day_offset_s: f64,
     void_fixes: u64,
 }
 
-impl NmeaDecoder {
-    /// A decoder for GPS input `channel`; `motor` is ignored (GPS has no RPM).
-    pub fn new(channel: u8, motor: MotorConfig) -> NmeaDecoder {
-        let _ = motor;
-        NmeaDecoder {
-            framer: NmeaFramer::new(),
-            channel,
-            last_tod: None,
-            day_offset_s: 0.0,
-            void_fixes: 0,
-        }
-    }
-
-    /// RMC sentences with status `V` or mode `N`, and VTG with mode `N`, seen so far.
-    pub fn void_fixes(&self) -> u64 {
-        self.void_fixes
-    }
-
-    /// The sample a frame maps to (updates the time-of-day state).
-    pub fn sample(&mut self, frame: &NmeaFrame, capture_time_s: Option<f64>) -> Option<Sample> {
+impl Mapper {
+    fn sample(&mut self, frame: &NmeaFrame, capture_time_s: Option<f64>) -> Option<Sample> {
         let (speed, fix_time) = match frame {
             NmeaFrame::Rmc(r) => {
                 let tod = r.time_s.map(|t| self.unwrap_time(t));
@@ -249,10 +270,36 @@ impl NmeaDecoder {
     }
 }
 
+impl NmeaDecoder {
+    /// A decoder for GPS input `channel`; `motor` is ignored (GPS has no RPM).
+    pub fn new(channel: u8, motor: MotorConfig) -> NmeaDecoder {
+        let _ = motor;
+        NmeaDecoder {
+            framer: NmeaFramer::new(),
+            map: Mapper {
+                channel,
+                last_tod: None,
+                day_offset_s: 0.0,
+                void_fixes: 0,
+            },
+        }
+    }
+
+    /// RMC sentences with status `V` or mode `N`, and VTG with mode `N`, seen so far.
+    pub fn void_fixes(&self) -> u64 {
+        self.map.void_fixes
+    }
+
+    /// The sample a frame maps to (updates the time-of-day state).
+    pub fn sample(&mut self, frame: &NmeaFrame, capture_time_s: Option<f64>) -> Option<Sample> {
+        self.map.sample(frame, capture_time_s)
+    }
+}
+
 impl SampleSource for NmeaDecoder {
     fn push(&mut self, byte: u8, time_s: Option<f64>, emit: &mut dyn FnMut(Sample)) {
         if let Some(f) = self.framer.push(byte, time_s) {
-            if let Some(s) = self.sample(&f.frame, f.time_s) {
+            if let Some(s) = self.map.sample(&f.frame, f.time_s) {
                 emit(s);
             }
         }
@@ -264,5 +311,14 @@ impl SampleSource for NmeaDecoder {
 
     fn stats(&self) -> FramerStats {
         self.framer.stats()
+    }
+
+    fn feed(&mut self, bytes: &[u8], emit: &mut dyn FnMut(Sample)) {
+        let map = &mut self.map;
+        self.framer.feed(bytes, |f| {
+            if let Some(s) = map.sample(&f.frame, f.time_s) {
+                emit(s);
+            }
+        });
     }
 }

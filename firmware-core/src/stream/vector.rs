@@ -122,6 +122,43 @@ impl Framer for VectorFramer {
         }
     }
 
+    /// Same result as pushing every byte without a time, faster: the body of a frame is copied
+    /// in bulk and bytes before a `B0` are skipped in bulk while hunting.
+    fn feed<F: FnMut(Framed<VectorRepr>)>(&mut self, bytes: &[u8], mut on_frame: F) {
+        let mut rest = bytes;
+        while let Some((&first, tail)) = rest.split_first() {
+            let n = if self.len >= START_CODE.len() {
+                (FRAME_LEN - 1 - self.len).min(rest.len())
+            } else if self.len == 0 {
+                let n = rest
+                    .iter()
+                    .position(|&b| b == START_CODE[0])
+                    .unwrap_or(rest.len());
+                self.stats.bytes_skipped = self.stats.bytes_skipped.saturating_add(n as u64);
+                self.stats.bytes_in = self.stats.bytes_in.saturating_add(n as u64);
+                rest = &rest[n..];
+                if n > 0 {
+                    continue;
+                }
+                0
+            } else {
+                0
+            };
+            if n > 0 {
+                self.buf[self.len..self.len + n].copy_from_slice(&rest[..n]);
+                self.times[self.len..self.len + n].fill(f64::NAN);
+                self.len += n;
+                self.stats.bytes_in = self.stats.bytes_in.saturating_add(n as u64);
+                rest = &rest[n..];
+                continue;
+            }
+            if let Some(f) = self.push(first, None) {
+                on_frame(f);
+            }
+            rest = tail;
+        }
+    }
+
     fn flush(&mut self) -> Option<Framed<VectorRepr>> {
         self.stats.bytes_skipped = self.stats.bytes_skipped.saturating_add(self.len as u64);
         self.len = 0;
@@ -153,23 +190,27 @@ impl VectorDecoder {
 
     /// The sample a frame maps to.
     pub fn sample(&self, frame: &VectorRepr, time_s: Option<f64>) -> Sample {
-        let mut s = Sample::new(Protocol::Vector, self.channel);
-        s.time_s = time_s.or(Some(f64::from(frame.timestamp_ms) / 1000.0));
-        let g = self.motor.gear_ratio;
-        if g.is_finite() && g > 0.0 {
-            s.rpm = Some(f64::from(frame.rpm) / g);
-        }
-        s.speed_mps = Some(if frame.sats > 0 {
-            frame.ground_speed_mps()
-        } else {
-            frame.airspeed_mps()
-        });
-        s.voltage_v = Some(frame.pack_voltage_v());
-        s.current_a = Some(frame.pack_current_a());
-        s.temperature_c = Some(frame.temperature_c());
-        s.consumption_mah = Some(f64::from(frame.mah));
-        s
+        sample(self.channel, &self.motor, frame, time_s)
     }
+}
+
+fn sample(channel: u8, motor: &MotorConfig, frame: &VectorRepr, time_s: Option<f64>) -> Sample {
+    let mut s = Sample::new(Protocol::Vector, channel);
+    s.time_s = time_s.or(Some(f64::from(frame.timestamp_ms) / 1000.0));
+    let g = motor.gear_ratio;
+    if g.is_finite() && g > 0.0 {
+        s.rpm = Some(f64::from(frame.rpm) / g);
+    }
+    s.speed_mps = Some(if frame.sats > 0 {
+        frame.ground_speed_mps()
+    } else {
+        frame.airspeed_mps()
+    });
+    s.voltage_v = Some(frame.pack_voltage_v());
+    s.current_a = Some(frame.pack_current_a());
+    s.temperature_c = Some(frame.temperature_c());
+    s.consumption_mah = Some(f64::from(frame.mah));
+    s
 }
 
 impl SampleSource for VectorDecoder {
@@ -181,6 +222,12 @@ impl SampleSource for VectorDecoder {
 
     fn flush(&mut self, _emit: &mut dyn FnMut(Sample)) {
         let _ = self.framer.flush();
+    }
+
+    fn feed(&mut self, bytes: &[u8], emit: &mut dyn FnMut(Sample)) {
+        let (channel, motor) = (self.channel, self.motor);
+        self.framer
+            .feed(bytes, |f| emit(sample(channel, &motor, &f.frame, f.time_s)));
     }
 
     fn stats(&self) -> FramerStats {

@@ -58,6 +58,9 @@ pub struct VescFramer {
     end: usize,
     /// Stream offset of `buf[start]`.
     start_offset: u64,
+    /// Bytes the candidate at `start` still needs before it can be checked again (the
+    /// firmware's `bytes_left`): pushes before that only store the byte.
+    need: usize,
     stats: FramerStats,
 }
 
@@ -76,6 +79,7 @@ impl VescFramer {
             start: 0,
             end: 0,
             start_offset: 0,
+            need: 0,
             stats: FramerStats {
                 bytes_in: 0,
                 bytes_skipped: 0,
@@ -95,6 +99,7 @@ impl VescFramer {
     /// Run the firmware's retry loop from the oldest byte until a packet is found or more data
     /// is needed. With `at_end`, a candidate that needs more data is dropped instead.
     fn scan(&mut self, at_end: bool) -> Option<Framed<PayloadBuf>> {
+        self.need = 0;
         while self.start < self.end {
             match probe(&self.buf[self.start..self.end], MAX_PAYLOAD_LEN) {
                 Probe::Complete(total) => {
@@ -119,7 +124,10 @@ impl VescFramer {
                     // so packets inside it are still found.
                     self.skip(1);
                 }
-                Probe::NeedMore(_) => break,
+                Probe::NeedMore(n) => {
+                    self.need = n;
+                    break;
+                }
                 Probe::Invalid(why) => {
                     match why {
                         Invalid::StartByte => {}
@@ -140,6 +148,26 @@ impl VescFramer {
         None
     }
 
+    /// Make room for `n` more bytes (`n` ≤ free space after moving the live bytes to the
+    /// front, the firmware's memmove; always true for a candidate's own bytes).
+    fn make_room(&mut self, n: usize) {
+        if self.end + n > CAP {
+            self.buf.copy_within(self.start..self.end, 0);
+            self.times.copy_within(self.start..self.end, 0);
+            self.end -= self.start;
+            self.start = 0;
+            if self.end + n > CAP {
+                // Cannot happen (a candidate never needs more than CAP bytes); stay bounded.
+                let drop = self.end + n - CAP;
+                self.skip(drop);
+                self.buf.copy_within(drop..self.end, 0);
+                self.times.copy_within(drop..self.end, 0);
+                self.start = 0;
+                self.end -= drop;
+            }
+        }
+    }
+
     fn compact_if_empty(&mut self) {
         if self.start == self.end {
             self.start = 0;
@@ -153,25 +181,51 @@ impl Framer for VescFramer {
 
     fn push(&mut self, byte: u8, time_s: Option<f64>) -> Option<Framed<PayloadBuf>> {
         self.stats.bytes_in = self.stats.bytes_in.saturating_add(1);
-        if self.end == CAP {
-            // Move the live bytes to the front (the firmware's memmove).
-            self.buf.copy_within(self.start..self.end, 0);
-            self.times.copy_within(self.start..self.end, 0);
-            self.end -= self.start;
-            self.start = 0;
-            if self.end == CAP {
-                // Cannot happen (a candidate never needs more than CAP bytes); stay bounded.
-                self.skip(1);
-                self.buf.copy_within(1..CAP, 0);
-                self.times.copy_within(1..CAP, 0);
-                self.start = 0;
-                self.end = CAP - 1;
-            }
-        }
+        self.make_room(1);
         self.buf[self.end] = byte;
         self.times[self.end] = time_s.unwrap_or(f64::NAN);
         self.end += 1;
+        if self.need > 1 {
+            self.need -= 1;
+            return None;
+        }
         self.scan(false)
+    }
+
+    /// Same result as pushing every byte without a time, faster: bytes the current candidate
+    /// needs anyway are copied in bulk, and non-start bytes while hunting are skipped in bulk.
+    fn feed<F: FnMut(Framed<PayloadBuf>)>(&mut self, bytes: &[u8], mut on_frame: F) {
+        let mut rest = bytes;
+        while let Some((&first, tail)) = rest.split_first() {
+            if self.need > 1 {
+                let n = (self.need - 1).min(rest.len());
+                self.make_room(n);
+                self.buf[self.end..self.end + n].copy_from_slice(&rest[..n]);
+                self.times[self.end..self.end + n].fill(f64::NAN);
+                self.end += n;
+                self.need -= n;
+                self.stats.bytes_in = self.stats.bytes_in.saturating_add(n as u64);
+                rest = &rest[n..];
+                continue;
+            }
+            if self.start == self.end {
+                let n = rest
+                    .iter()
+                    .position(|&b| header_len_for_start(b).is_some())
+                    .unwrap_or(rest.len());
+                if n > 0 {
+                    self.stats.bytes_in = self.stats.bytes_in.saturating_add(n as u64);
+                    self.start_offset = self.start_offset.saturating_add(n as u64);
+                    self.stats.bytes_skipped = self.stats.bytes_skipped.saturating_add(n as u64);
+                    rest = &rest[n..];
+                    continue;
+                }
+            }
+            if let Some(f) = self.push(first, None) {
+                on_frame(f);
+            }
+            rest = tail;
+        }
     }
 
     fn flush(&mut self) -> Option<Framed<PayloadBuf>> {
@@ -187,34 +241,20 @@ impl Framer for VescFramer {
 #[derive(Debug, Clone)]
 pub struct VescDecoder {
     framer: VescFramer,
+    map: Mapper,
+}
+
+/// The per-channel state of a [`VescDecoder`] (kept apart from the framer so that a bulk
+/// `feed` can borrow both).
+#[derive(Debug, Clone)]
+struct Mapper {
     channel: u8,
     motor: MotorConfig,
     bad_payloads: u64,
     last: Option<Payload>,
 }
 
-impl VescDecoder {
-    /// A decoder for motor `channel` with its pole count and gear ratio.
-    pub fn new(channel: u8, motor: MotorConfig) -> VescDecoder {
-        VescDecoder {
-            framer: VescFramer::new(),
-            channel,
-            motor,
-            bad_payloads: 0,
-            last: None,
-        }
-    }
-
-    /// The last payload decoded (requests and other commands included).
-    pub fn last_payload(&self) -> Option<&Payload> {
-        self.last.as_ref()
-    }
-
-    /// Packets whose payload fitted no known layout.
-    pub fn bad_payloads(&self) -> u64 {
-        self.bad_payloads
-    }
-
+impl Mapper {
     fn handle(&mut self, framed: Framed<PayloadBuf>, emit: &mut dyn FnMut(Sample)) {
         match Payload::parse(&framed.frame) {
             Ok(p) => {
@@ -227,8 +267,7 @@ impl VescDecoder {
         }
     }
 
-    /// The sample a payload maps to (`None` for requests and other commands).
-    pub fn sample(&self, payload: &Payload, time_s: Option<f64>) -> Option<Sample> {
+    fn sample(&self, payload: &Payload, time_s: Option<f64>) -> Option<Sample> {
         let v = payload.values()?;
         let mut s = Sample::new(Protocol::Vesc, self.channel);
         s.time_s = time_s;
@@ -244,23 +283,58 @@ impl VescDecoder {
     }
 }
 
+impl VescDecoder {
+    /// A decoder for motor `channel` with its pole count and gear ratio.
+    pub fn new(channel: u8, motor: MotorConfig) -> VescDecoder {
+        VescDecoder {
+            framer: VescFramer::new(),
+            map: Mapper {
+                channel,
+                motor,
+                bad_payloads: 0,
+                last: None,
+            },
+        }
+    }
+
+    /// The last payload decoded (requests and other commands included).
+    pub fn last_payload(&self) -> Option<&Payload> {
+        self.map.last.as_ref()
+    }
+
+    /// Packets whose payload fitted no known layout.
+    pub fn bad_payloads(&self) -> u64 {
+        self.map.bad_payloads
+    }
+
+    /// The sample a payload maps to (`None` for requests and other commands).
+    pub fn sample(&self, payload: &Payload, time_s: Option<f64>) -> Option<Sample> {
+        self.map.sample(payload, time_s)
+    }
+}
+
 impl SampleSource for VescDecoder {
     fn push(&mut self, byte: u8, time_s: Option<f64>, emit: &mut dyn FnMut(Sample)) {
         if let Some(f) = self.framer.push(byte, time_s) {
-            self.handle(f, emit);
+            self.map.handle(f, emit);
         }
     }
 
     fn flush(&mut self, emit: &mut dyn FnMut(Sample)) {
         while let Some(f) = self.framer.flush() {
-            self.handle(f, emit);
+            self.map.handle(f, emit);
         }
     }
 
     fn stats(&self) -> FramerStats {
         let mut s = self.framer.stats();
-        s.frames_accepted = s.frames_accepted.saturating_sub(self.bad_payloads);
-        s.frames_rejected = s.frames_rejected.saturating_add(self.bad_payloads);
+        s.frames_accepted = s.frames_accepted.saturating_sub(self.map.bad_payloads);
+        s.frames_rejected = s.frames_rejected.saturating_add(self.map.bad_payloads);
         s
+    }
+
+    fn feed(&mut self, bytes: &[u8], emit: &mut dyn FnMut(Sample)) {
+        let map = &mut self.map;
+        self.framer.feed(bytes, |f| map.handle(f, emit));
     }
 }
