@@ -13,6 +13,8 @@
 //!   `LiamBindle/PyVESC#3`.
 //! * id 4, at least [`CURRENT_PAYLOAD_LEN`] (74) bytes: the current layout ([`Values`], all
 //!   22 fields). Bytes after the 74th are ignored (later firmware may append fields).
+//! * id 4, exactly 73 bytes: the current layout before the status byte was added (§4: "current
+//!   FW adds the status byte"); `status` is `None`.
 //! * id 4, any other length (FW 3.x–5.x intermediate layouts): [`WireError::BadField`]; use
 //!   SELECTIVE for those firmwares.
 //! * id 50 (COMM_GET_VALUES_SELECTIVE), 5 bytes: the request `32 <mask u32 BE>`; more than 5
@@ -494,7 +496,8 @@ impl ValuesFw2 {
 pub enum Payload {
     /// COMM_GET_VALUES request (payload `04`).
     GetValuesRequest,
-    /// COMM_GET_VALUES reply, current layout (every field `Some`).
+    /// COMM_GET_VALUES reply, current layout (every field `Some`; `status` `None` in the
+    /// 73-byte form without it).
     GetValues(Values),
     /// COMM_GET_VALUES reply, FW 2.x layout.
     GetValuesFw2(ValuesFw2),
@@ -536,6 +539,10 @@ impl Payload {
                 n if n >= CURRENT_PAYLOAD_LEN => {
                     Ok(Payload::GetValues(Values::read(&mut r, MASK_ALL)?))
                 }
+                n if n == CURRENT_PAYLOAD_LEN - 1 => Ok(Payload::GetValues(Values::read(
+                    &mut r,
+                    MASK_ALL & !(1 << bit::STATUS),
+                )?)),
                 _ => Err(WireError::BadField),
             },
             COMM_GET_VALUES_SELECTIVE => {
@@ -559,6 +566,7 @@ impl Payload {
     pub fn buffer_len(&self) -> usize {
         match self {
             Payload::GetValuesRequest | Payload::Other { .. } => 1,
+            Payload::GetValues(v) if v.status.is_none() => CURRENT_PAYLOAD_LEN - 1,
             Payload::GetValues(_) => CURRENT_PAYLOAD_LEN,
             Payload::GetValuesFw2(_) => FW2_PAYLOAD_LEN,
             Payload::SelectiveRequest { .. } => 5,
@@ -574,7 +582,12 @@ impl Payload {
             Payload::GetValuesRequest => w.put(&[COMM_GET_VALUES])?,
             Payload::GetValues(v) => {
                 w.put(&[COMM_GET_VALUES])?;
-                v.write(&mut w, MASK_ALL)?;
+                let mask = if v.status.is_some() {
+                    MASK_ALL
+                } else {
+                    MASK_ALL & !(1 << bit::STATUS)
+                };
+                v.write(&mut w, mask)?;
             }
             Payload::GetValuesFw2(v) => {
                 w.put(&[COMM_GET_VALUES])?;
@@ -652,6 +665,22 @@ mod tests {
         assert_eq!(emit_packet(&sel, &mut out), Ok(78 + 5));
         let packet = super::super::Packet::new_checked(&out[..83]).unwrap();
         assert_eq!(Payload::parse(packet.payload()), Ok(sel));
+    }
+
+    #[test]
+    fn layout_without_status_byte() {
+        // A 73-byte reply: every field of the current layout but the trailing status byte.
+        let mut p = [0u8; CURRENT_PAYLOAD_LEN - 1];
+        p[0] = COMM_GET_VALUES;
+        p[27] = 0x01; // v_in i16 at payload 27..29 -> 0x0100 (after rpm at 23..27)
+        let Ok(Payload::GetValues(v)) = Payload::parse(&p) else {
+            panic!("73 bytes: current layout without status")
+        };
+        assert_eq!((v.erpm, v.status, v.vq_x1000), (Some(0), None, Some(0)));
+        assert_eq!(v.v_in_x10, Some(0x0100));
+        let mut out = [0u8; 80];
+        assert_eq!(Payload::GetValues(v).emit(&mut out), Ok(73));
+        assert_eq!(&out[..73], &p[..]);
     }
 
     #[test]
