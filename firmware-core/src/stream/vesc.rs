@@ -34,6 +34,21 @@
 //! other commands produce no sample; a GET_VALUES/SELECTIVE packet whose payload fits no known
 //! layout is moved from `frames_accepted` to `frames_rejected` in [`VescDecoder::stats`].
 //!
+//! ```
+//! use firmware_core::sample::MotorConfig;
+//! use firmware_core::stream::SampleSource;
+//! use firmware_core::stream::vesc::VescDecoder;
+//! // the SELECTIVE reply of testdata/vectors/esc/vesc.hex.txt line 16, after two noise bytes
+//! let bytes = [0x00, 0xFF, 0x02, 0x11, 0x32, 0x00, 0x00, 0x01, 0x89, 0x01, 0x60, 0x00, 0x00,
+//!              0x03, 0x52, 0x00, 0x00, 0x88, 0xB8, 0x00, 0xDF, 0x19, 0xD3, 0x03];
+//! let mut d = VescDecoder::new(0, MotorConfig { poles: 14, gear_ratio: 1.0 });
+//! let mut rpm = None;
+//! d.feed(&bytes, &mut |s| rpm = s.rpm);
+//! d.flush(&mut |_| {});
+//! assert_eq!(rpm, Some(5_000.0)); // 35,000 eRPM / 7 pole pairs
+//! assert_eq!(d.stats().bytes_skipped, 2);
+//! ```
+//!
 //! No method panics on any input.
 
 use crate::sample::{MotorConfig, Protocol, Sample};

@@ -12,6 +12,19 @@
 //! as on the wire with `speed_mps()` accessors (1 kn = 1852/3600 m/s, `units::knots_to_mps`),
 //! angles in degrees, UTC time of day in seconds since midnight.
 //!
+//! ```
+//! use firmware_core::wire::nmea::{NmeaRmc, NmeaVtg};
+//! let r = NmeaRmc::parse_bytes(
+//!     b"$GPRMC,123519,A,4807.038,N,01131.000,E,022.4,084.4,230394,003.1,W*6A\r\n",
+//! ).unwrap();
+//! assert_eq!((r.time_s, r.speed_knots), (Some(45_319.0), Some(22.4)));
+//! let v = NmeaVtg { talker: *b"GN", course_true_deg: Some(84.4), course_magnetic_deg: None,
+//!                   speed_knots: Some(10.0), speed_kmh: Some(18.52), mode: Some(b'A') };
+//! let mut out = [0u8; 82];
+//! let n = v.emit(&mut out).unwrap();
+//! assert_eq!(&out[..n], b"$GNVTG,84.40,T,,M,10.000,N,18.520,K,A*14\r\n");
+//! ```
+//!
 //! Numeric fields must be plain decimals (digits with at most one `.`); anything else is
 //! [`WireError::BadField`]. No function here panics on any input.
 
