@@ -338,7 +338,7 @@ impl FrozenDetector {
             self.last = Some(v);
             self.repeats = 1;
         }
-        self.repeats >= self.limit
+        self.repeats >= self.limit.max(1)
     }
 }
 

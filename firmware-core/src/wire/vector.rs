@@ -118,12 +118,8 @@ macro_rules! be {
 }
 
 impl<T: AsRef<[u8]>> Frame<T> {
-    /// Wrap a buffer without checks (accessors may then panic on a short buffer).
-    pub const fn new_unchecked(buffer: T) -> Frame<T> {
-        Frame { buffer }
-    }
-
-    /// Check length (≥ 97; extra bytes ignored), start code and CRC, then wrap.
+    /// Check length (≥ 97; extra bytes ignored), start code and CRC, then wrap. This is the
+    /// only constructor, so the accessors below can never index out of bounds.
     pub fn new_checked(buffer: T) -> Result<Frame<T>, WireError> {
         let f = Frame { buffer };
         f.check_len()?;
