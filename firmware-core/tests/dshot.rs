@@ -5,7 +5,7 @@ use firmware_core::sample::{MotorConfig, Protocol};
 use firmware_core::wire::WireError;
 use firmware_core::wire::dshot::{
     DshotDecoder, DshotTelemetry, FrozenDetector, TelemetryWord, gcr_decode, gcr_encode,
-    gcr_from_run_lengths,
+    gcr_from_edge_times, gcr_from_run_lengths,
 };
 
 #[test]
@@ -165,5 +165,38 @@ fn decoder_keeps_edt_out_of_the_rpm_path() {
             s.frames_rejected
         ),
         (9, 6, 2, 1)
+    );
+}
+
+#[test]
+fn edge_times_with_jitter_decode() {
+    // GCR 0x5D779 (value 0xB51, §5) sent at DShot600 telemetry rate: 5/4 x 600 kbit/s =
+    // 750 kbit/s, one cell = 1.333 us. Edges at every 1 bit, with +-20 % of a cell of jitter.
+    let cell = 1.0 / 750_000.0;
+    let gcr = 0x5D779u32;
+    let jitter = [
+        0.2, -0.15, 0.1, -0.2, 0.05, 0.18, -0.1, 0.0, 0.12, -0.05, 0.2, -0.2, 0.1,
+    ];
+    let mut edges = vec![10e-6];
+    for cell_i in 1..=20u32 {
+        if gcr >> (20 - cell_i) & 1 == 1 {
+            let j = jitter[edges.len() % jitter.len()];
+            edges.push(10e-6 + (f64::from(cell_i) + j) * cell);
+        }
+    }
+    assert_eq!(gcr_from_edge_times(&edges, cell), Ok(gcr));
+    let t = DshotTelemetry::from_gcr(gcr_from_edge_times(&edges, cell).unwrap()).unwrap();
+    assert_eq!(t, DshotTelemetry::Erpm { period_us: 10_784 });
+    // a cell length 30 % off breaks the rounding: the frame no longer decodes to the same word
+    let off = gcr_from_edge_times(&edges, cell * 1.3);
+    assert_ne!(off, Ok(gcr));
+    assert_eq!(gcr_from_edge_times(&[], cell), Err(WireError::BadField));
+    assert_eq!(
+        gcr_from_edge_times(&[1.0, 0.5], cell),
+        Err(WireError::BadField)
+    );
+    assert_eq!(
+        gcr_from_edge_times(&edges, f64::NAN),
+        Err(WireError::BadField)
     );
 }

@@ -3,8 +3,8 @@
 //!
 //! DShot is not a UART: after each command the ESC answers on the same wire with a 21-cell
 //! transition-coded pulse train. The capture front end (timer input capture, PIO, logic
-//! analyser) turns it into edge run lengths; [`gcr_from_run_lengths`] turns those into the
-//! 20-bit GCR word; [`gcr_decode`] gives the 16-bit word; [`TelemetryWord::new_checked`] checks
+//! analyser) gives edge times; [`gcr_from_edge_times`] (or [`gcr_from_run_lengths`] for
+//! run lengths already in cells) turns those into the 20-bit GCR word; [`gcr_decode`] gives the 16-bit word; [`TelemetryWord::new_checked`] checks
 //! it (XOR of all four nibbles must be 0xF) and [`DshotTelemetry::parse`] says what the 12-bit
 //! value means:
 //!
@@ -95,6 +95,29 @@ pub fn gcr_from_run_lengths(runs: &[u8]) -> Result<u32, WireError> {
         bits = (bits << r) | 1;
     }
     Ok(bits << (FRAME_CELLS - 1 - cells))
+}
+
+/// GCR word from edge times (s) of one frame, the start edge first, with `cell_s` the bit-cell
+/// length (1 / (5/4 × DShot bit rate), e.g. 1/750,000 s for DShot600): each interval is
+/// rounded to whole cells, then [`gcr_from_run_lengths`]. Errors (`BadField`): fewer than one
+/// or more than 21 edges, times not increasing, a non-finite or non-positive cell length, or
+/// an interval that rounds to 0 or more than 20 cells in total.
+pub fn gcr_from_edge_times(edges: &[f64], cell_s: f64) -> Result<u32, WireError> {
+    if edges.is_empty()
+        || edges.len() > FRAME_CELLS as usize
+        || !(cell_s > 0.0 && cell_s.is_finite())
+    {
+        return Err(WireError::BadField);
+    }
+    let mut runs = [0u8; FRAME_CELLS as usize];
+    for (i, w) in edges.windows(2).enumerate() {
+        let cells = libm::round((w[1] - w[0]) / cell_s);
+        if !(cells >= 1.0 && cells <= f64::from(FRAME_CELLS - 1)) {
+            return Err(WireError::BadField);
+        }
+        runs[i] = cells as u8;
+    }
+    gcr_from_run_lengths(&runs[..edges.len() - 1])
 }
 
 /// Check nibble the ESC appends to a 12-bit value: NOT(n2 ^ n1 ^ n0) & 0xF.
