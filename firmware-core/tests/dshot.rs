@@ -1,10 +1,11 @@
 //! Bidirectional DShot: the vectors of telemetry-formats.md §5 and
 //! `testdata/vectors/esc/derived-other.hex.txt` lines 16-21 (derived, not captured), plus
 //! exhaustive round trips over all 4096 values.
-use firmware_core::sample::MotorConfig;
+use firmware_core::sample::{MotorConfig, Protocol};
 use firmware_core::wire::WireError;
 use firmware_core::wire::dshot::{
-    DshotTelemetry, FrozenDetector, TelemetryWord, gcr_decode, gcr_encode, gcr_from_run_lengths,
+    DshotDecoder, DshotTelemetry, FrozenDetector, TelemetryWord, gcr_decode, gcr_encode,
+    gcr_from_edge_times, gcr_from_run_lengths,
 };
 
 #[test]
@@ -125,4 +126,77 @@ fn frozen_value_is_flagged_at_zero_throttle() {
     // the stopped value is never stale
     let stop = TelemetryWord::from_value(0xFFF);
     assert!((0..10).all(|_| !d.update(&stop, true)));
+}
+
+#[test]
+fn decoder_keeps_edt_out_of_the_rpm_path() {
+    // The §5 vectors interleaved as AM32 sends them: eRPM, temperature, eRPM, voltage, current,
+    // stopped, plus one corrupted word (0xB511: bad check nibble) and one zero period.
+    let mut d = DshotDecoder::new(1, MotorConfig::default());
+    let words = [0xB510u16, 0x223C, 0x5F41, 0x443C, 0x60C5, 0xFFF0, 0xB511];
+    let samples: Vec<_> = words
+        .iter()
+        .enumerate()
+        .filter_map(|(i, &w)| d.push_word(w, Some(i as f64 * 1e-3)))
+        .collect();
+    assert_eq!(samples.len(), 6);
+    assert!(
+        samples
+            .iter()
+            .all(|s| s.source == Protocol::Dshot && s.channel == 1)
+    );
+    let rpm: Vec<Option<f64>> = samples.iter().map(|s| s.rpm.map(f64::round)).collect();
+    assert_eq!(
+        rpm,
+        [Some(795.0), None, Some(4286.0), None, None, Some(0.0)]
+    );
+    assert_eq!(samples[1].temperature_c, Some(35.0));
+    assert_eq!(samples[3].voltage_v, Some(16.75));
+    assert_eq!(samples[4].current_a, Some(12.0));
+    assert_eq!(samples[2].time_s, Some(0.002));
+    assert_eq!(d.push_gcr(TelemetryWord::from_value(0).gcr(), None), None);
+    assert_eq!(d.push_gcr(0, None), None);
+    let s = d.stats();
+    assert_eq!(
+        (
+            s.bytes_in,
+            s.frames_accepted,
+            s.checksum_errors,
+            s.frames_rejected
+        ),
+        (9, 6, 2, 1)
+    );
+}
+
+#[test]
+fn edge_times_with_jitter_decode() {
+    // GCR 0x5D779 (value 0xB51, §5) sent at DShot600 telemetry rate: 5/4 x 600 kbit/s =
+    // 750 kbit/s, one cell = 1.333 us. Edges at every 1 bit, with +-20 % of a cell of jitter.
+    let cell = 1.0 / 750_000.0;
+    let gcr = 0x5D779u32;
+    let jitter = [
+        0.2, -0.15, 0.1, -0.2, 0.05, 0.18, -0.1, 0.0, 0.12, -0.05, 0.2, -0.2, 0.1,
+    ];
+    let mut edges = vec![10e-6];
+    for cell_i in 1..=20u32 {
+        if gcr >> (20 - cell_i) & 1 == 1 {
+            let j = jitter[edges.len() % jitter.len()];
+            edges.push(10e-6 + (f64::from(cell_i) + j) * cell);
+        }
+    }
+    assert_eq!(gcr_from_edge_times(&edges, cell), Ok(gcr));
+    let t = DshotTelemetry::from_gcr(gcr_from_edge_times(&edges, cell).unwrap()).unwrap();
+    assert_eq!(t, DshotTelemetry::Erpm { period_us: 10_784 });
+    // a cell length 30 % off breaks the rounding: the frame no longer decodes to the same word
+    let off = gcr_from_edge_times(&edges, cell * 1.3);
+    assert_ne!(off, Ok(gcr));
+    assert_eq!(gcr_from_edge_times(&[], cell), Err(WireError::BadField));
+    assert_eq!(
+        gcr_from_edge_times(&[1.0, 0.5], cell),
+        Err(WireError::BadField)
+    );
+    assert_eq!(
+        gcr_from_edge_times(&edges, f64::NAN),
+        Err(WireError::BadField)
+    );
 }

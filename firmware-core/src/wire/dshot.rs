@@ -3,8 +3,8 @@
 //!
 //! DShot is not a UART: after each command the ESC answers on the same wire with a 21-cell
 //! transition-coded pulse train. The capture front end (timer input capture, PIO, logic
-//! analyser) turns it into edge run lengths; [`gcr_from_run_lengths`] turns those into the
-//! 20-bit GCR word; [`gcr_decode`] gives the 16-bit word; [`TelemetryWord::new_checked`] checks
+//! analyser) gives edge times; [`gcr_from_edge_times`] (or [`gcr_from_run_lengths`] for
+//! run lengths already in cells) turns those into the 20-bit GCR word; [`gcr_decode`] gives the 16-bit word; [`TelemetryWord::new_checked`] checks
 //! it (XOR of all four nibbles must be 0xF) and [`DshotTelemetry::parse`] says what the 12-bit
 //! value means:
 //!
@@ -17,8 +17,13 @@
 //! so they never reach the RPM path. [`FrozenDetector`] flags the AM32 "frozen period" fault
 //! (`am32-firmware/AM32#406`: the last period keeps being sent after the motor stopped).
 //!
+//! [`DshotDecoder`] maps words to [`Sample`]s for one motor channel (DShot words are not a byte
+//! stream, so it takes words rather than implementing `stream::SampleSource`).
+//!
 //! Units: µs, eRPM (rev/min electrical), °C, V, A. No function here panics on any input.
 
+use crate::sample::{MotorConfig, Protocol, Sample};
+use crate::stream::FramerStats;
 use crate::wire::WireError;
 
 /// GCR code of each nibble (5 bits), §5.
@@ -90,6 +95,29 @@ pub fn gcr_from_run_lengths(runs: &[u8]) -> Result<u32, WireError> {
         bits = (bits << r) | 1;
     }
     Ok(bits << (FRAME_CELLS - 1 - cells))
+}
+
+/// GCR word from edge times (s) of one frame, the start edge first, with `cell_s` the bit-cell
+/// length (1 / (5/4 × DShot bit rate), e.g. 1/750,000 s for DShot600): each interval is
+/// rounded to whole cells, then [`gcr_from_run_lengths`]. Errors (`BadField`): fewer than one
+/// or more than 21 edges, times not increasing, a non-finite or non-positive cell length, or
+/// an interval that rounds to 0 or more than 20 cells in total.
+pub fn gcr_from_edge_times(edges: &[f64], cell_s: f64) -> Result<u32, WireError> {
+    if edges.is_empty()
+        || edges.len() > FRAME_CELLS as usize
+        || !(cell_s > 0.0 && cell_s.is_finite())
+    {
+        return Err(WireError::BadField);
+    }
+    let mut runs = [0u8; FRAME_CELLS as usize];
+    for (i, w) in edges.windows(2).enumerate() {
+        let cells = libm::round((w[1] - w[0]) / cell_s);
+        if !(cells >= 1.0 && cells <= f64::from(FRAME_CELLS - 1)) {
+            return Err(WireError::BadField);
+        }
+        runs[i] = cells as u8;
+    }
+    gcr_from_run_lengths(&runs[..edges.len() - 1])
 }
 
 /// Check nibble the ESC appends to a 12-bit value: NOT(n2 ^ n1 ^ n0) & 0xF.
@@ -333,7 +361,74 @@ impl FrozenDetector {
             self.last = Some(v);
             self.repeats = 1;
         }
-        self.repeats >= self.limit
+        self.repeats >= self.limit.max(1)
+    }
+}
+
+/// Telemetry words of one motor → [`Sample`]s: eRPM frames give `erpm` and the mechanical
+/// `rpm` from the channel's [`MotorConfig`] (stopped = 0), EDT temperature/voltage/current give
+/// a sample with only that field, debug/state frames give none. Counters: `frames_accepted`,
+/// `checksum_errors` (bad GCR code or check nibble), `frames_rejected` (zero period);
+/// `bytes_in` counts words.
+#[derive(Debug, Clone)]
+pub struct DshotDecoder {
+    channel: u8,
+    motor: MotorConfig,
+    stats: FramerStats,
+}
+
+impl DshotDecoder {
+    /// A decoder for motor `channel`.
+    pub fn new(channel: u8, motor: MotorConfig) -> DshotDecoder {
+        DshotDecoder {
+            channel,
+            motor,
+            stats: FramerStats::default(),
+        }
+    }
+
+    /// Decode one 20-bit GCR word received at `time_s`.
+    pub fn push_gcr(&mut self, gcr20: u32, time_s: Option<f64>) -> Option<Sample> {
+        self.stats.bytes_in = self.stats.bytes_in.saturating_add(1);
+        match gcr_decode(gcr20) {
+            Ok(word) => self.word(word, time_s),
+            Err(_) => {
+                self.stats.checksum_errors = self.stats.checksum_errors.saturating_add(1);
+                None
+            }
+        }
+    }
+
+    /// Decode one 16-bit word (already GCR-decoded) received at `time_s`.
+    pub fn push_word(&mut self, word: u16, time_s: Option<f64>) -> Option<Sample> {
+        self.stats.bytes_in = self.stats.bytes_in.saturating_add(1);
+        self.word(word, time_s)
+    }
+
+    fn word(&mut self, word: u16, time_s: Option<f64>) -> Option<Sample> {
+        let Ok(w) = TelemetryWord::new_checked(word) else {
+            self.stats.checksum_errors = self.stats.checksum_errors.saturating_add(1);
+            return None;
+        };
+        let Ok(t) = DshotTelemetry::parse(&w) else {
+            self.stats.frames_rejected = self.stats.frames_rejected.saturating_add(1);
+            return None;
+        };
+        self.stats.frames_accepted = self.stats.frames_accepted.saturating_add(1);
+        let mut s = Sample::new(Protocol::Dshot, self.channel);
+        s.time_s = time_s;
+        if let Some(erpm) = t.erpm() {
+            return Some(s.with_erpm(erpm, &self.motor));
+        }
+        s.temperature_c = t.temperature_c();
+        s.voltage_v = t.voltage_v();
+        s.current_a = t.current_a();
+        (s.temperature_c.is_some() || s.voltage_v.is_some() || s.current_a.is_some()).then_some(s)
+    }
+
+    /// Counters so far.
+    pub fn stats(&self) -> FramerStats {
+        self.stats
     }
 }
 
