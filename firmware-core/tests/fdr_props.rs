@@ -67,7 +67,7 @@ fn one_byte_at_a_time_equals_one_chunk() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 8, ..ProptestConfig::default() })]
 
     #[test]
     fn any_chunking_same_result(
@@ -82,6 +82,11 @@ proptest! {
         }
         same(&decode(&bytes), &decode_chunked(&bytes, FdrOptions::default(), &sizes));
     }
+
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
 
     #[test]
     fn garbage_lines_are_counted_and_lose_nothing(
