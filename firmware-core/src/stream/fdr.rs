@@ -204,8 +204,25 @@ impl FdrDecoder {
 
     /// Feed bytes and get every decoded row (with its samples) instead of bare samples.
     pub fn feed_rows(&mut self, bytes: &[u8], on_row: &mut dyn FnMut(&DecodedRow<'_>)) {
-        for &b in bytes {
-            self.push_byte(b, on_row);
+        let mut rest = bytes;
+        while !rest.is_empty() {
+            let lf = rest.iter().position(|&b| b == b'\n');
+            let part = lf.and_then(|p| rest.get(..p)).unwrap_or(rest);
+            self.stats.bytes_in = self
+                .stats
+                .bytes_in
+                .saturating_add(part.len() as u64 + u64::from(lf.is_some()));
+            self.line_bytes = self.line_bytes.saturating_add(part.len() as u64);
+            if !self.overlong && self.line.extend_from_slice(part).is_err() {
+                self.overlong = true;
+            }
+            match lf {
+                Some(p) => {
+                    self.end_line(1, on_row);
+                    rest = rest.get(p + 1..).unwrap_or(&[]);
+                }
+                None => break,
+            }
         }
     }
 
@@ -393,5 +410,13 @@ impl SampleSource for FdrDecoder {
 
     fn stats(&self) -> FramerStats {
         self.stats
+    }
+
+    fn feed(&mut self, bytes: &[u8], emit: &mut dyn FnMut(Sample)) {
+        self.feed_rows(bytes, &mut |r: &DecodedRow<'_>| {
+            for s in r.samples.iter().flatten() {
+                emit(*s);
+            }
+        });
     }
 }

@@ -43,8 +43,9 @@ pub use text::tokens;
 pub const MAX_COLUMNS: usize = 48;
 /// Longest column name, bytes (longest known: `SpektrumRightFades`, 18).
 pub const MAX_NAME_LEN: usize = 32;
-/// Longest text cell, bytes (`GPSUTC-ASCII` is 22 in the real files).
-pub const MAX_TEXT_CELL: usize = 32;
+/// Text bytes one row may hold over all its text cells (`GPSUTC-ASCII` is 22 in the real
+/// files; more text is a [`FdrError::BadCell`]).
+pub const MAX_ROW_TEXT: usize = 64;
 /// Longest model name kept, bytes (longer names are cut and flagged).
 pub const MAX_MODEL_NAME: usize = 64;
 /// Most setup-line numbers accepted (real files: 28 or 29).

@@ -3,7 +3,7 @@
 //! and `emit` back to a text line (for round-trip tests).
 
 use super::column::{Column, ColumnMap, KNOWN_COLUMNS};
-use super::{FdrError, MAX_COLUMNS, MAX_TEXT_CELL, text};
+use super::{FdrError, MAX_COLUMNS, MAX_ROW_TEXT, text};
 
 /// Raw `Temp*10` value meaning "no sensor" in a file exported in °F (-459.6 °F, absolute zero).
 pub const NO_SENSOR_F: i64 = -4596;
@@ -28,8 +28,14 @@ pub enum Cell {
         /// Digits after the point, as written.
         decimals: u8,
     },
-    /// Text (`GPSUTC-ASCII`, or a non-numeric cell of a column the dictionary does not know).
-    Text(heapless::String<MAX_TEXT_CELL>),
+    /// Text (`GPSUTC-ASCII`, or a non-numeric cell of a column the dictionary does not know),
+    /// stored in the row's text buffer; read it with [`Row::text`].
+    Text {
+        /// Byte offset in the row's text buffer.
+        start: u16,
+        /// Length, bytes.
+        len: u16,
+    },
 }
 
 impl Cell {
@@ -38,7 +44,7 @@ impl Cell {
         match *self {
             Cell::Int(v) => Some(v as f64),
             Cell::Decimal { value, .. } => Some(value),
-            Cell::Text(_) => None,
+            Cell::Text { .. } => None,
         }
     }
 
@@ -50,7 +56,7 @@ impl Cell {
                 let r = libm::trunc(value);
                 (r == value && libm::fabs(r) < 9.0e15).then_some(r as i64)
             }
-            Cell::Text(_) => None,
+            Cell::Text { .. } => None,
         }
     }
 }
@@ -119,10 +125,12 @@ pub struct Event {
     pub data: i64,
 }
 
-/// One data row: the cells in header order plus the known-column positions of its file.
+/// One data row: the cells in header order, the text of its text cells, and the known-column
+/// positions of its file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
     cells: heapless::Vec<Cell, MAX_COLUMNS>,
+    text: heapless::Vec<u8, MAX_ROW_TEXT>,
     position: [u8; KNOWN_COLUMNS],
 }
 
@@ -134,7 +142,24 @@ impl Row {
     /// a decimal number. Cells of unknown columns that are not numbers are kept as text.
     pub fn parse(line: &[u8], columns: &ColumnMap, line_no: u32) -> Result<Row, FdrError> {
         let expected = columns.len();
-        let got = text::tokens(line).count();
+        let mut cells = heapless::Vec::new();
+        let mut text_buf: heapless::Vec<u8, MAX_ROW_TEXT> = heapless::Vec::new();
+        let mut got = 0usize;
+        // The first bad cell; reported only if the field count is right.
+        let mut bad: Option<usize> = None;
+        for (i, tok) in text::tokens(line).enumerate() {
+            got = i + 1;
+            if i >= expected || bad.is_some() {
+                continue;
+            }
+            match Row::cell_of(tok, columns.kind(i), &mut text_buf) {
+                // Cannot fail: i < expected <= MAX_COLUMNS.
+                Some(c) => {
+                    let _ = cells.push(c);
+                }
+                None => bad = Some(i),
+            }
+        }
         if got != expected {
             return Err(FdrError::FieldCount {
                 line: line_no,
@@ -142,32 +167,40 @@ impl Row {
                 got: got as u32,
             });
         }
-        let mut cells = heapless::Vec::new();
-        for (i, tok) in text::tokens(line).enumerate() {
-            let kind = columns.kind(i);
-            let numeric = kind.is_some_and(|k| !k.is_text());
-            let cell = if kind.is_some_and(Column::is_text) {
-                None
-            } else if let Some(v) = text::parse_int(tok) {
-                Some(Cell::Int(v))
-            } else {
-                text::parse_decimal(tok).map(|(value, decimals)| Cell::Decimal { value, decimals })
-            };
-            let cell = match cell {
-                Some(c) => c,
-                None if !numeric => core::str::from_utf8(tok)
-                    .ok()
-                    .and_then(|s| heapless::String::try_from(s).ok())
-                    .map(Cell::Text)
-                    .ok_or_else(|| bad_cell(columns, i, line_no))?,
-                None => return Err(bad_cell(columns, i, line_no)),
-            };
-            // Cannot fail: the token count equals the column count, which is <= MAX_COLUMNS.
-            let _ = cells.push(cell);
+        if let Some(i) = bad {
+            return Err(bad_cell(columns, i, line_no));
         }
         Ok(Row {
             cells,
+            text: text_buf,
             position: *columns.positions(),
+        })
+    }
+
+    /// One cell: a number, or text for the text column and for non-numbers in unknown columns.
+    fn cell_of(
+        tok: &[u8],
+        kind: Option<Column>,
+        text_buf: &mut heapless::Vec<u8, MAX_ROW_TEXT>,
+    ) -> Option<Cell> {
+        let is_text = kind.is_some_and(Column::is_text);
+        if !is_text {
+            if let Some(v) = text::parse_int(tok) {
+                return Some(Cell::Int(v));
+            }
+            if let Some((value, decimals)) = text::parse_decimal(tok) {
+                return Some(Cell::Decimal { value, decimals });
+            }
+            if kind.is_some() {
+                return None;
+            }
+        }
+        let start = text_buf.len();
+        core::str::from_utf8(tok).ok()?;
+        text_buf.extend_from_slice(tok).ok()?;
+        Some(Cell::Text {
+            start: u16::try_from(start).ok()?,
+            len: u16::try_from(tok.len()).ok()?,
         })
     }
 
@@ -183,7 +216,7 @@ impl Row {
                 Cell::Decimal { value, decimals } => {
                     write!(w, "{sep}{value:.prec$}", prec = usize::from(*decimals))
                 }
-                Cell::Text(t) => write!(w, "{sep}{t}"),
+                Cell::Text { .. } => write!(w, "{sep}{}", self.text(c).unwrap_or("")),
             };
             if r.is_err() {
                 return None;
@@ -196,6 +229,18 @@ impl Row {
     /// Cells in header order.
     pub fn cells(&self) -> &[Cell] {
         &self.cells
+    }
+
+    /// The text of a text cell of this row (`None` for a number).
+    pub fn text(&self, cell: &Cell) -> Option<&str> {
+        match *cell {
+            Cell::Text { start, len } => {
+                let s = usize::from(start);
+                let bytes = self.text.get(s..s.checked_add(usize::from(len))?)?;
+                core::str::from_utf8(bytes).ok()
+            }
+            _ => None,
+        }
     }
 
     /// Cell of a known column (`None` if the file has no such column).
@@ -286,10 +331,7 @@ impl Row {
 
     /// `GPSUTC-ASCII` text.
     pub fn gps_utc_ascii(&self) -> Option<&str> {
-        match self.cell(Column::GpsUtcAscii) {
-            Some(Cell::Text(t)) => Some(t.as_str()),
-            _ => None,
-        }
+        self.cell(Column::GpsUtcAscii).and_then(|c| self.text(c))
     }
 
     /// Temperature probe `probe` (1, 2 or 3): the sentinel, or the reading in the file's unit.
