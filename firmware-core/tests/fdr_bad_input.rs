@@ -198,3 +198,25 @@ fn missing_column_header_line() {
     );
     assert!(d.rows.is_empty());
 }
+
+#[test]
+fn over_long_text_cell() {
+    // Row 5 (line 13): GPSUTC-ASCII (column 30) replaced by 80 characters, more than the
+    // row's text capacity.
+    let bytes = t600_with_line(13, |l| {
+        format!(
+            "{} {}",
+            l.rsplit_once(' ').unwrap().0,
+            "1".repeat(40) + &"/".repeat(40)
+        )
+    });
+    let d = decode(&bytes);
+    let e = FdrError::BadText {
+        line: 13,
+        column: 30,
+        name: "GPSUTC-ASCII".try_into().unwrap(),
+    };
+    assert_eq!(d.decoder.errors(), std::slice::from_ref(&e));
+    assert!(e.to_string().contains("GPSUTC-ASCII"));
+    assert_eq!(d.rows.len(), 691);
+}

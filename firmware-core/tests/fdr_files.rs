@@ -7,7 +7,7 @@ use fdr_util::{decode, decode_with, read_log, samples_via_trait};
 use firmware_core::sample::Protocol;
 use firmware_core::stream::FramerStats;
 use firmware_core::stream::SampleSource;
-use firmware_core::stream::fdr::{FdrOptions, SpeedSource, TempUnitSetting};
+use firmware_core::stream::fdr::{EventCounts, FdrOptions, SpeedSource, TempUnitSetting};
 use firmware_core::wire::fdr::{Column, EventKind, TempUnit, Temperature};
 
 #[test]
@@ -102,6 +102,13 @@ fn t600_1_fdr() {
     // One restart row (row 0) → one session of 692 rows, agreeing with the header `0 692`.
     assert_eq!(d.decoder.sessions().len(), 1);
     assert_eq!(d.decoder.sessions()[0].rows, 692);
+    assert_eq!(
+        d.decoder.events(),
+        EventCounts {
+            restart: 1,
+            ..EventCounts::default()
+        }
+    );
     let chk = d.decoder.session_check().unwrap();
     assert_eq!(
         (
@@ -213,6 +220,13 @@ fn old_3_fdr() {
         .map(|(i, (r, _))| (i, r.event().unwrap().data))
         .collect();
     assert_eq!(restarts, [(335, 13), (2814, 13), (5833, 13), (8714, 13)]);
+    assert_eq!(
+        d.decoder.events(),
+        EventCounts {
+            restart: 4,
+            ..EventCounts::default()
+        }
+    );
 
     // Split: rows before the first restart are session 0, then one session per restart → 5;
     // the header has 1 session block (`0 8716`), §1.4 says never fail on that mismatch.
@@ -306,6 +320,14 @@ fn multi_session_2_fdr() {
     let e6685 = d.rows[6685].0.event().unwrap();
     assert_eq!((e6685.kind, e6685.data), (EventKind::Other(23), 0));
     assert_eq!(d.rows[6686].0.event().unwrap().data, 0);
+    assert_eq!(
+        d.decoder.events(),
+        EventCounts {
+            restart: 4,
+            other: 1,
+            ..EventCounts::default()
+        }
+    );
     assert_eq!(d.rows[350].1.session, 2);
     assert!(d.rows[350].1.session_start);
     let chk = d.decoder.session_check().unwrap();

@@ -41,7 +41,7 @@ pub use session::{MAX_SESSIONS, SessionCheck, SessionInfo, SessionSplitter};
 
 use super::{FramerStats, SampleSource};
 use crate::sample::{MotorConfig, Protocol, Sample};
-use crate::wire::fdr::{Column, FdrError, Header, HeaderParser, Row, TempUnit};
+use crate::wire::fdr::{Column, EventKind, FdrError, Header, HeaderParser, Row, TempUnit};
 
 /// Line buffer capacity, bytes (2.7× the longest line of the real files, 373).
 pub const MAX_LINE: usize = 1024;
@@ -59,6 +59,19 @@ pub struct RowInfo {
     pub session: u32,
     /// `true` if this row starts a session.
     pub session_start: bool,
+}
+
+/// Event rows (`IsEvent` = 1) seen, by `EventError` code (§1.3).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct EventCounts {
+    /// Code 9: restart / power-up.
+    pub restart: u32,
+    /// Code 18: GPS data packet.
+    pub gps: u32,
+    /// Code 27: Spektrum / AR9000 data packet.
+    pub spektrum: u32,
+    /// Any other code (23 seen once in the real files).
+    pub other: u32,
 }
 
 /// One decoded row with its position and the samples it maps to.
@@ -88,6 +101,7 @@ pub struct FdrDecoder {
     data_lines: u32,
     rows: u32,
     sessions: SessionSplitter,
+    events: EventCounts,
     errors: heapless::Vec<FdrError, MAX_ERRORS>,
     errors_total: u32,
     stats: FramerStats,
@@ -115,6 +129,7 @@ impl FdrDecoder {
             data_lines: 0,
             rows: 0,
             sessions: SessionSplitter::default(),
+            events: EventCounts::default(),
             errors: heapless::Vec::new(),
             errors_total: 0,
             stats: FramerStats::default(),
@@ -159,6 +174,11 @@ impl FdrDecoder {
     /// Data lines seen after the header (decoded + rejected).
     pub fn data_lines(&self) -> u32 {
         self.data_lines
+    }
+
+    /// Event rows seen, by kind.
+    pub fn events(&self) -> EventCounts {
+        self.events
     }
 
     /// Sessions found by splitting on restart rows.
@@ -325,6 +345,15 @@ impl FdrDecoder {
                 self.rows = self.rows.saturating_add(1);
                 if self.detected_unit.is_none() {
                     self.detected_unit = row.sentinel_unit();
+                }
+                if let Some(ev) = row.event() {
+                    let c = match ev.kind {
+                        EventKind::Restart => &mut self.events.restart,
+                        EventKind::Gps => &mut self.events.gps,
+                        EventKind::Spektrum => &mut self.events.spektrum,
+                        EventKind::Other(_) => &mut self.events.other,
+                    };
+                    *c = c.saturating_add(1);
                 }
                 let (session, session_start) =
                     self.sessions

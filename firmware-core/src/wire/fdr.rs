@@ -37,7 +37,7 @@ pub use row::{
     Cell, EVENT_GPS, EVENT_RESTART, EVENT_SPEKTRUM, Event, EventKind, NO_SENSOR_C, NO_SENSOR_F,
     Row, TempUnit, Temperature,
 };
-pub use text::tokens;
+pub use text::{Tokens, tokens};
 
 /// Most columns a file may have (real files: 9 to 35).
 pub const MAX_COLUMNS: usize = 48;

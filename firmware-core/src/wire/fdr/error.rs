@@ -59,8 +59,17 @@ pub enum FdrError {
         /// Fields in the row.
         got: u32,
     },
-    /// A cell of a numeric column is not a decimal number (or a text cell is too long).
+    /// A cell of a numeric column is not a decimal number.
     BadCell {
+        /// 1-based line number.
+        line: u32,
+        /// 0-based column index.
+        column: u32,
+        /// Column name from the header.
+        name: Name,
+    },
+    /// A text cell is not UTF-8 or the row's text does not fit [`super::MAX_ROW_TEXT`].
+    BadText {
         /// 1-based line number.
         line: u32,
         /// 0-based column index.
@@ -93,6 +102,7 @@ impl FdrError {
             | FdrError::TooManyColumns { line, .. }
             | FdrError::FieldCount { line, .. }
             | FdrError::BadCell { line, .. }
+            | FdrError::BadText { line, .. }
             | FdrError::LineTooLong { line, .. }
             | FdrError::NoHeader { line } => line,
             FdrError::TruncatedHeader { lines, .. } => lines.saturating_add(1),
@@ -138,6 +148,11 @@ impl core::fmt::Display for FdrError {
             FdrError::BadCell { line, column, name } => write!(
                 f,
                 "line {line}: column {column} `{name}`: expected a decimal number"
+            ),
+            FdrError::BadText { line, column, name } => write!(
+                f,
+                "line {line}: column {column} `{name}`: expected UTF-8 text within {} bytes per row",
+                super::MAX_ROW_TEXT
             ),
             FdrError::LineTooLong { line, max } => {
                 write!(f, "line {line}: longer than {max} bytes, skipped")

@@ -335,6 +335,8 @@ impl Row {
     }
 
     /// Temperature probe `probe` (1, 2 or 3): the sentinel, or the reading in the file's unit.
+    /// Both sentinels mean "no sensor" whatever unit the user set: -2731 in a °F file would be
+    /// -273.1 °F, below the probes' range (0–424 °F quoted, §1.1), so it cannot be a reading.
     pub fn temperature(&self, probe: u8) -> Option<Temperature> {
         let c = match probe {
             1 => Column::Temp1,
@@ -391,10 +393,18 @@ impl Row {
 fn bad_cell(columns: &ColumnMap, i: usize, line_no: u32) -> FdrError {
     let mut name = super::Name::new();
     let _ = name.push_str(columns.name(i).unwrap_or(""));
-    FdrError::BadCell {
-        line: line_no,
-        column: i as u32,
-        name,
+    let column = i as u32;
+    match columns.kind(i) {
+        Some(k) if !k.is_text() => FdrError::BadCell {
+            line: line_no,
+            column,
+            name,
+        },
+        _ => FdrError::BadText {
+            line: line_no,
+            column,
+            name,
+        },
     }
 }
 
