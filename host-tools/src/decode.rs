@@ -1,1 +1,0 @@
-//! decode (work in progress).
