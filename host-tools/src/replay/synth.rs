@@ -373,6 +373,65 @@ pub fn write_gps(
     Ok(k)
 }
 
+/// The firmware-core `emit` functions as a [`FrameSource`].
+#[derive(Debug, Clone, Copy, Default)]
+pub struct CoreFrames;
+
+impl FrameSource for CoreFrames {
+    fn kiss(&self, f: &KissFields, out: &mut Vec<u8>) -> Result<(), String> {
+        let repr = firmware_core::wire::kiss::TelemetryRepr {
+            temperature_raw: f.temperature_raw,
+            voltage_raw: f.voltage_raw,
+            current_raw: f.current_raw,
+            consumption_mah: f.consumption_mah,
+            erpm_div100: f.erpm_div100,
+        };
+        let mut buf = [0u8; 16];
+        let n = repr.emit(&mut buf).map_err(|e| e.to_string())?;
+        out.extend_from_slice(&buf[..n]);
+        Ok(())
+    }
+
+    fn nmea(&self, _fix: &GpsFix, _out: &mut Vec<u8>) -> Result<(), String> {
+        Err("the NMEA emit functions are not available yet in this build".to_owned())
+    }
+}
+
+/// File names written by [`generate`], in `dir`.
+pub const FILES: [&str; 3] = ["esc0.csv", "esc1.csv", "gps.csv"];
+
+/// Write the three captures (`esc0.csv`, `esc1.csv`, `gps.csv`) of the run of `steps` into
+/// `dir` with `frames`.
+pub fn generate(
+    steps: Vec<Step>,
+    config: &SynthConfig,
+    frames: &dyn FrameSource,
+    dir: &std::path::Path,
+) -> Result<SynthReport, String> {
+    let profile = Profile::new(steps, config);
+    let create = |name: &str| -> Result<std::io::BufWriter<std::fs::File>, String> {
+        let path = dir.join(name);
+        std::fs::File::create(&path)
+            .map(|f| std::io::BufWriter::with_capacity(1 << 16, f))
+            .map_err(|e| format!("{}: {e}", path.display()))
+    };
+    let mut report = SynthReport {
+        duration_s: profile.duration_s(),
+        ..SynthReport::default()
+    };
+    for ch in 0..2 {
+        let mut out = create(FILES[ch])?;
+        let (n, bad) = write_esc(&profile, config, ch, frames, &mut out)?;
+        out.flush().map_err(|e| e.to_string())?;
+        report.esc_frames[ch] = n;
+        report.esc_corrupted[ch] = bad;
+    }
+    let mut out = create(FILES[2])?;
+    report.gps_epochs = write_gps(&profile, config, frames, &mut out)?;
+    out.flush().map_err(|e| e.to_string())?;
+    Ok(report)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
