@@ -419,8 +419,8 @@ pub fn generate(
         duration_s: profile.duration_s(),
         ..SynthReport::default()
     };
-    for ch in 0..2 {
-        let mut out = create(FILES[ch])?;
+    for (ch, name) in FILES[..2].iter().enumerate() {
+        let mut out = create(name)?;
         let (n, bad) = write_esc(&profile, config, ch, frames, &mut out)?;
         out.flush().map_err(|e| e.to_string())?;
         report.esc_frames[ch] = n;
