@@ -13,6 +13,8 @@
 //!   decoder's checksum decides) and counted in [`ByteSource::uart_errors`].
 //! * [`InputFormat::Fdr`]: an Eagle Tree `.FDR` export, passed byte for byte to the `.FDR`
 //!   decoder (the text itself is the protocol).
+//! * [`InputFormat::Mcap`]: the raw bytes an `ingest` recording holds on `/raw/<name>`
+//!   (`FILE.mcap@NAME` picks the topic), see [`McapRawReader`].
 //!
 //! Readers are streaming with bounded memory: each [`ByteSource::read_chunk`] call reads at most
 //! about [`CHUNK_BYTES`] of file. Time is in seconds on the capture's own time base and must not
@@ -22,6 +24,7 @@
 
 mod hex;
 mod logic_csv;
+mod mcap_raw;
 mod raw;
 
 use std::fs::File;
@@ -30,6 +33,7 @@ use std::path::{Path, PathBuf};
 
 pub use hex::HexReader;
 pub use logic_csv::LogicCsvReader;
+pub use mcap_raw::McapRawReader;
 pub use raw::RawReader;
 
 /// Bytes of file read per [`ByteSource::read_chunk`] call (about).
@@ -46,15 +50,18 @@ pub enum InputFormat {
     LogicCsv,
     /// Eagle Tree `.FDR` export (bytes go straight to the `.FDR` decoder).
     Fdr,
+    /// Raw bytes recorded in an MCAP file (`/raw/<name>` topics).
+    Mcap,
 }
 
 impl InputFormat {
     /// Every format, in a fixed order.
-    pub const ALL: [InputFormat; 4] = [
+    pub const ALL: [InputFormat; 5] = [
         InputFormat::Raw,
         InputFormat::Hex,
         InputFormat::LogicCsv,
         InputFormat::Fdr,
+        InputFormat::Mcap,
     ];
 
     /// Name used on the command line.
@@ -64,6 +71,7 @@ impl InputFormat {
             InputFormat::Hex => "hex",
             InputFormat::LogicCsv => "logic-csv",
             InputFormat::Fdr => "fdr",
+            InputFormat::Mcap => "mcap",
         }
     }
 
@@ -75,9 +83,9 @@ impl InputFormat {
     /// Guess the format from the file name and its first bytes.
     ///
     /// Extension first: `.bin`/`.raw` raw, `.fdr` FDR, `.hex`/`.hex.txt` hex text, `.csv` a
-    /// logic-analyser CSV. Otherwise by content: a first line starting with `Time [s]` is a
-    /// logic-analyser CSV, text whose first data line is hex tokens is hex text, anything else
-    /// is raw bytes.
+    /// logic-analyser CSV, `.mcap` MCAP. Otherwise by content: the MCAP magic, a first line
+    /// starting with `Time [s]` (logic-analyser CSV), text whose first data line is hex tokens
+    /// (hex text), anything else is raw bytes.
     pub fn detect(path: &Path, head: &[u8]) -> InputFormat {
         let name = path
             .file_name()
@@ -91,6 +99,9 @@ impl InputFormat {
         }
         if name.ends_with(".hex") || name.ends_with(".hex.txt") {
             return InputFormat::Hex;
+        }
+        if name.ends_with(".mcap") || head.starts_with(b"\x89MCAP") {
+            return InputFormat::Mcap;
         }
         if name.ends_with(".csv") || logic_csv::looks_like_header(head) {
             return InputFormat::LogicCsv;
@@ -200,12 +211,26 @@ pub trait ByteSource {
     fn path(&self) -> &Path;
 }
 
+/// Split `FILE.mcap@NAME` into the file and the raw-topic name (only when `FILE` ends in
+/// `.mcap` and the whole string is not itself an existing file).
+pub fn split_mcap_topic(path: &Path) -> (PathBuf, Option<String>) {
+    let text = path.to_string_lossy();
+    if let Some((file, name)) = text.rsplit_once('@') {
+        if file.to_ascii_lowercase().ends_with(".mcap") && !path.exists() && !name.is_empty() {
+            return (PathBuf::from(file), Some(name.to_owned()));
+        }
+    }
+    (path.to_owned(), None)
+}
+
 /// Open `path` as a capture: `format` when given, else detected ([`InputFormat::detect`]).
-/// Returns the reader and the format used.
+/// Returns the reader and the format used. `FILE.mcap@NAME` reads topic `/raw/NAME`.
 pub fn open(
     path: &Path,
     format: Option<InputFormat>,
 ) -> Result<(Box<dyn ByteSource + Send>, InputFormat), InputError> {
+    let (path, topic) = split_mcap_topic(path);
+    let path = path.as_path();
     let io = |error| InputError::Io {
         path: path.to_owned(),
         error,
@@ -213,6 +238,7 @@ pub fn open(
     let mut file = File::open(path).map_err(io)?;
     let format = match format {
         Some(f) => f,
+        None if topic.is_some() => InputFormat::Mcap,
         None => {
             let mut head = Vec::with_capacity(512);
             (&mut file).take(512).read_to_end(&mut head).map_err(io)?;
@@ -226,6 +252,7 @@ pub fn open(
         InputFormat::Raw | InputFormat::Fdr => Box::new(RawReader::new(reader, path)),
         InputFormat::Hex => Box::new(HexReader::new(reader, path)),
         InputFormat::LogicCsv => Box::new(LogicCsvReader::new(reader, path)),
+        InputFormat::Mcap => Box::new(McapRawReader::new(reader, path, topic.as_deref())),
     };
     Ok((source, format))
 }
