@@ -284,3 +284,37 @@ fn bad_input_exits_2_naming_file_and_place() {
     assert!(r.stderr.contains("--poles \"7\""), "{}", r.stderr);
     assert!(!r.stderr.contains("panicked"));
 }
+
+#[test]
+fn raw_bytes_recorded_in_mcap_are_decoded_again() {
+    // An ingest-style recording: raw bytes on /raw/esc0 (JSON, base64), written with the
+    // recorder the ingest command uses. Frames: kiss-blheli32.hex.txt lines 6-7, split across
+    // serial reads.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bench.mcap");
+    let mut rec = wigbench::recording::Recorder::create(&path).unwrap();
+    rec.write_raw("esc0", 2.0, &[0x21, 0x04, 0xD9, 0x00, 0x0E, 0x00, 0x1A])
+        .unwrap();
+    rec.write_raw("esc0", 2.0006, &[0x01, 0x42, 0xBA]).unwrap();
+    rec.write_raw("gps", 2.01, b"$GPVTG").unwrap();
+    rec.write_raw(
+        "esc0",
+        2.032,
+        &[0x21, 0x04, 0xDA, 0x00, 0x0E, 0x00, 0x1A, 0x01, 0x31, 0x82],
+    )
+    .unwrap();
+    rec.finish().unwrap();
+    let spec = format!("{}@esc0", path.display());
+    let r = decode(&["--protocol", "kiss", &spec]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let rows = parse_rows(&r.stdout);
+    assert_eq!(rows.len(), 2, "{}", r.stdout);
+    assert_eq!(num(&rows[0], "time_s"), 2.0);
+    assert_eq!(num(&rows[0], "erpm"), 32_200.0);
+    assert_eq!(num(&rows[1], "time_s"), 2.032);
+    assert_eq!(num(&rows[1], "voltage_v"), 12.42);
+    // Without @NAME the file holds two raw inputs: the error says so.
+    let r = decode(&["--protocol", "kiss", path.to_str().unwrap()]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("several raw inputs"), "{}", r.stderr);
+}
