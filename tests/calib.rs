@@ -1,1 +1,290 @@
 //! End-to-end tests of `wigbench calib` (run the real binary on shipped data).
+//! Data: `testdata/thesis/calibration_rig_rpm_thrust.csv` (thesis Table 6.38); reference
+//! values: `testdata/reference/calib/thesis_rig_reference.json`
+//! (`scripts/reference/calib_reference.py`, statsmodels) and equations.md §1.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn repo(p: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join(p)
+}
+
+fn rig() -> String {
+    repo("testdata/thesis/calibration_rig_rpm_thrust.csv")
+        .display()
+        .to_string()
+}
+
+fn wigbench(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wigbench"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn ok(args: &[&str]) -> String {
+    let o = wigbench(args);
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8(o.stdout).unwrap()
+}
+
+fn reference() -> Value {
+    serde_json::from_str(
+        &std::fs::read_to_string(repo("testdata/reference/calib/thesis_rig_reference.json"))
+            .unwrap(),
+    )
+    .unwrap()
+}
+
+#[test]
+fn fit_json_linear_matches_reference() {
+    let out = ok(&[
+        "calib",
+        "fit",
+        &rig(),
+        "--model",
+        "linear",
+        "--json",
+        "--compare",
+        "0.0003*rpm - 0.334",
+    ]);
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let r = reference();
+    assert_eq!(v["model"], "linear");
+    assert_eq!(v["terms"], serde_json::json!(["1", "rpm"]));
+    assert_eq!(v["n"], 15);
+    assert_eq!(v["rpm_range"], serde_json::json!([2085.0, 9900.0]));
+    assert_eq!(v["units"]["thrust"], "N");
+    assert_eq!(v["units"]["input_thrust"], "kgf");
+    // equations.md §1: T = 3.07536e-4·RPM − 0.398732 kgf, R² = 0.99647.
+    let kgf = &v["coefficients_input_unit"];
+    assert!((kgf[1].as_f64().unwrap() / 3.07536e-4 - 1.0).abs() < 1e-5);
+    assert!((kgf[0].as_f64().unwrap() / -0.398732 - 1.0).abs() < 1e-5);
+    assert!((v["r2"].as_f64().unwrap() / 0.99647 - 1.0).abs() < 1e-5);
+    let lin = &r["models"]["linear"];
+    for (key, rkey) in [
+        ("aicc", "aicc"),
+        ("bic", "bic"),
+        ("press_n2", "press_n2"),
+        ("durbin_watson", "durbin_watson"),
+    ] {
+        assert!(
+            (v[key].as_f64().unwrap() / lin[rkey].as_f64().unwrap() - 1.0).abs() < 1e-9,
+            "{key}"
+        );
+    }
+    assert!((v["rmse"].as_f64().unwrap() / lin["rmse_n"].as_f64().unwrap() - 1.0).abs() < 1e-9);
+    for i in 0..2 {
+        let se = v["std_errors"][i].as_f64().unwrap();
+        assert!((se / lin["std_errors"][i].as_f64().unwrap() - 1.0).abs() < 1e-9);
+    }
+    // The thesis line is not the least-squares line.
+    let law = &v["compared_laws"][0];
+    let sse = law["sse_n2"].as_f64().unwrap();
+    let ls = law["least_squares_sse_n2"].as_f64().unwrap();
+    assert!((sse / r["thesis_line"]["sse_n2"].as_f64().unwrap() - 1.0).abs() < 1e-12);
+    assert!(sse > 1.4 * ls);
+    // The AICc table ranks every family as statsmodels does.
+    let order: Vec<&str> = v["comparison"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|row| row["model"].as_str().unwrap())
+        .collect();
+    let want: Vec<&str> = r["aicc_ranking"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m.as_str().unwrap())
+        .collect();
+    assert_eq!(order, want);
+}
+
+#[test]
+fn fit_report_then_apply_prediction_interval() {
+    let dir = tempfile::tempdir().unwrap();
+    let cal = dir.path().join("calib.toml");
+    let svg = dir.path().join("fit.svg");
+    let png = dir.path().join("fit.png");
+    let text = ok(&[
+        "calib",
+        "fit",
+        &rig(),
+        "--model",
+        "quadratic",
+        "--out",
+        cal.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+        "--compare",
+        "0.0003*rpm - 0.334",
+    ]);
+    assert!(text.contains("Model comparison (ranked by AICc"), "{text}");
+    assert!(text.contains("Selected model: quadratic"), "{text}");
+    assert!(text.contains("not the least-squares fit"), "{text}");
+    let svg_text = std::fs::read_to_string(&svg).unwrap();
+    assert!(svg_text.contains("<svg") && svg_text.contains("95 % prediction interval"));
+    ok(&[
+        "calib",
+        "fit",
+        &rig(),
+        "--model",
+        "linear",
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(&std::fs::read(&png).unwrap()[..4], b"\x89PNG");
+    // apply: the statsmodels prediction interval of the quadratic fit at 2000 and 5000 RPM.
+    let out = ok(&[
+        "calib",
+        "apply",
+        cal.to_str().unwrap(),
+        "--rpm",
+        "2000,5000",
+        "--json",
+    ]);
+    let r = reference();
+    let preds = r["models"]["quadratic"]["prediction"].as_array().unwrap();
+    let lines: Vec<Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 2);
+    for (got, want) in lines.iter().zip(preds) {
+        assert_eq!(got["rpm"], want["rpm"]);
+        for (g, w) in [
+            ("thrust_n", "thrust_n"),
+            ("pi_low_n", "pi_low_n"),
+            ("pi_high_n", "pi_high_n"),
+        ] {
+            let (a, b) = (got[g].as_f64().unwrap(), want[w].as_f64().unwrap());
+            assert!((a - b).abs() <= 1e-9 * b.abs(), "{g}: {a} vs {b}");
+        }
+    }
+    assert_eq!(lines[0]["extrapolated"], true); // 2000 < 2085
+    assert_eq!(lines[1]["extrapolated"], false);
+    let text = ok(&["calib", "apply", cal.to_str().unwrap(), "--rpm", "6979"]);
+    assert!(text.contains("6979"), "{text}");
+}
+
+#[test]
+fn fixed_thesis_line_reproduces_free_running_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let cal = dir.path().join("thesis.toml");
+    ok(&[
+        "calib",
+        "fit",
+        "--fixed",
+        "0.0003*rpm - 0.334",
+        "--units",
+        "kgf",
+        "--rpm-range",
+        "2085,9900",
+        "--out",
+        cal.to_str().unwrap(),
+    ]);
+    // Thesis Table 6.39 (free_running_telemetry.csv): 6979 RPM -> 1.7597 kgf per motor;
+    // 4030 RPM -> 0.875 kgf.
+    let out = ok(&[
+        "calib",
+        "apply",
+        cal.to_str().unwrap(),
+        "--rpm",
+        "6979,4030",
+        "--json",
+    ]);
+    let v: Vec<Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let kgf = |x: &Value| x["thrust_n"].as_f64().unwrap() / 9.80665;
+    assert!((kgf(&v[0]) - 1.7597).abs() < 1e-12);
+    assert!((kgf(&v[1]) - 0.875).abs() < 1e-12);
+    assert!(v[0]["pi_low_n"].is_null());
+    // With the rig file the range comes from it and the SSE comparison is printed.
+    let text = ok(&[
+        "calib",
+        "fit",
+        &rig(),
+        "--fixed",
+        "0.0003*rpm - 0.334",
+        "--out",
+        cal.to_str().unwrap(),
+    ]);
+    assert!(
+        text.contains("valid 2085 .. 9900") && text.contains("least-squares linear SSE"),
+        "{text}"
+    );
+}
+
+#[test]
+fn tyto_log_and_flags() {
+    let log = repo("calib/tests/data/tyto_log_kgf.csv")
+        .display()
+        .to_string();
+    let out = ok(&[
+        "calib",
+        "fit",
+        &log,
+        "--model",
+        "square",
+        "--weighted",
+        "--json",
+    ]);
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["n"], 9);
+    assert_eq!(v["input"]["rpm_column"], "Motor Electrical Speed (RPM)");
+    let two = repo("calib/tests/data/tyto_log_two_speeds_n.csv")
+        .display()
+        .to_string();
+    let o = wigbench(&["calib", "fit", &two]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--rpm-column"));
+    let out = ok(&[
+        "calib",
+        "fit",
+        &two,
+        "--rpm-column",
+        "Motor Optical Speed (RPM)",
+        "--robust",
+    ]);
+    assert!(out.contains("Huber refit"), "{out}");
+}
+
+#[test]
+fn bad_input_exits_2_with_file_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(&bad, "rpm,thrust_kg\n1000,0.1\n2000,x\n").unwrap();
+    let o = wigbench(&["calib", "fit", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("bad.csv:3: column `thrust_kg`: `x` is not a number"),
+        "{e}"
+    );
+    std::fs::write(&bad, "rpm,thrust_kg\n1000,0.1\n2000,0.3\n").unwrap();
+    let o = wigbench(&[
+        "calib",
+        "fit",
+        bad.to_str().unwrap(),
+        "--model",
+        "quadratic",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("3 parameters but only 2 points"));
+    let o = wigbench(&["calib", "fit", &rig(), "--units", "furlongs"]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("unknown unit `furlongs`"));
+    let o = wigbench(&["calib", "fit", &rig(), "--model", "cubic"]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("unknown model `cubic`"));
+    let o = wigbench(&["calib", "apply", bad.to_str().unwrap(), "--rpm", "1000"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("bad.csv: not a calibration file"));
+}

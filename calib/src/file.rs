@@ -211,7 +211,7 @@ impl CalibFile {
     /// TOML text.
     pub fn to_toml(&self) -> String {
         // Serialising plain data with string keys cannot fail.
-        toml::to_string_pretty(self).unwrap_or_default()
+        toml::to_string(self).unwrap_or_default()
     }
 
     /// Writes the file.

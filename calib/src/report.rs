@@ -285,8 +285,8 @@ pub fn text(r: &FitReport<'_>, fit: &Fit, data: &RigData) -> String {
     let _ = writeln!(s, "wigbench calib fit: {}", m.path.display());
     let _ = writeln!(
         s,
-        "  format {:?}, sha256 {}, {} data rows -> {} points{}",
-        m.format,
+        "  format {}, sha256 {}, {} data rows -> {} points{}",
+        m.format.label(),
         m.sha256,
         m.rows,
         data.points.len(),
@@ -478,12 +478,16 @@ pub fn text(r: &FitReport<'_>, fit: &Fit, data: &RigData) -> String {
         if let (Some(f), Some(p)) = (lc.f_statistic, lc.p_value) {
             let _ = writeln!(
                 s,
-                "  F = {f:.4}, p = {p:.3e}: {}",
+                "  {}; F test of H0 \"the law's coefficients are the true ones\": F = {f:.4}, p = {p:.4} ({} at 5 %)",
                 if lc.sse_ratio > 1.0 + 1e-9 {
-                    "this law is not the least-squares fit"
+                    format!(
+                        "not the least-squares fit: SSE {:.1} % above the minimum",
+                        100.0 * (lc.sse_ratio - 1.0)
+                    )
                 } else {
-                    "this law is the least-squares fit"
-                }
+                    "this law is the least-squares fit".to_string()
+                },
+                if p < 0.05 { "rejected" } else { "not rejected" }
             );
         }
     }

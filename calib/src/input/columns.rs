@@ -38,9 +38,15 @@ pub(crate) fn read_table(path: &Path, body: &[u8]) -> Result<Table, CalibError> 
         .has_headers(true)
         .trim(csv::Trim::All)
         .from_reader(body);
+    // With CRLF line ends the CSV reader puts a record's start on the previous line's `\n`
+    // (its line counter has not passed it yet): correct for that.
+    let line_of = |p: &csv::Position| {
+        let at_lf = body.get(p.byte() as usize) == Some(&b'\n');
+        p.line() + u64::from(at_lf)
+    };
     let csv_err = |e: csv::Error| CalibError::Csv {
         path: path.to_path_buf(),
-        line: e.position().map(|p| p.line()).unwrap_or(1),
+        line: e.position().map(line_of).unwrap_or(1),
         message: e.to_string(),
     };
     let headers: Vec<String> = rdr
@@ -52,13 +58,21 @@ pub(crate) fn read_table(path: &Path, body: &[u8]) -> Result<Table, CalibError> 
     let mut rows = Vec::new();
     for rec in rdr.records() {
         let rec = rec.map_err(csv_err)?;
-        let line = rec.position().map(|p| p.line()).unwrap_or(0);
+        let line = rec.position().map(line_of).unwrap_or(0);
         if rec.iter().all(|c| c.trim().is_empty()) {
             continue; // blank line
         }
         rows.push((line, rec.iter().map(|c| c.trim().to_string()).collect()));
     }
     Ok(Table { headers, rows })
+}
+
+fn shown(unit: String) -> String {
+    if unit.is_empty() {
+        "(none in the column name; give --units)".into()
+    } else {
+        unit
+    }
 }
 
 fn name_matches(header: &str, wanted: &str) -> bool {
@@ -145,8 +159,14 @@ pub(crate) fn choose(path: &Path, table: &Table, opts: &ReadOptions) -> Result<C
                 .copied()
                 .filter(|&i| i != thrust && has_values(table, i))
                 .collect();
+            let any: Vec<usize> = speed_cols
+                .iter()
+                .copied()
+                .filter(|&i| i != thrust)
+                .collect();
             match with_data.as_slice() {
-                [] => return Err(missing("rpm", None)),
+                // No speed column has data: take the first, and the file has no usable rows.
+                [] => *any.first().ok_or_else(|| missing("rpm", None))?,
                 [one] => *one,
                 _ => {
                     return Err(CalibError::AmbiguousColumn {
@@ -172,7 +192,7 @@ pub(crate) fn choose(path: &Path, table: &Table, opts: &ReadOptions) -> Result<C
                 path: path.to_path_buf(),
                 column: h.clone(),
                 kind: "speed",
-                unit,
+                unit: shown(unit),
                 known: SPEED_UNITS_KNOWN,
             })?
         }
@@ -186,7 +206,7 @@ pub(crate) fn choose(path: &Path, table: &Table, opts: &ReadOptions) -> Result<C
                 path: path.to_path_buf(),
                 column: h.clone(),
                 kind: "force",
-                unit,
+                unit: shown(unit),
                 known: FORCE_UNITS_KNOWN,
             })?
         }

@@ -41,6 +41,17 @@ pub enum InputFormat {
     TytoDatabase,
 }
 
+impl InputFormat {
+    /// Name used in reports.
+    pub fn label(self) -> &'static str {
+        match self {
+            InputFormat::PlainCsv => "plain CSV",
+            InputFormat::TytoLog => "Tyto/RCbenchmark log",
+            InputFormat::TytoDatabase => "Tyto database export",
+        }
+    }
+}
+
 /// Choices that the file itself cannot make.
 #[derive(Debug, Clone, Default)]
 pub struct ReadOptions {
