@@ -1,1 +1,0 @@
-//! hydro (work in progress).
