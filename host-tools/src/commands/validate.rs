@@ -1,10 +1,53 @@
-//! `wigbench validate` (not implemented yet).
+//! `wigbench validate`: measured drag of steady segments against the Savitsky + aerodynamic
+//! drag prediction.
+//!
+//! `wigbench validate --vehicle vehicle.toml --segments segments.csv [--plot drag.svg]
+//! [--csv report.csv]`
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::Context;
+use wigbench::hydro::{AeroDragSection, HullParams};
+use wigbench::validate::{Predictor, read_segments, write_csv, write_table};
+use wigbench::vehicle::Vehicle;
 
 /// Flags of `wigbench validate`.
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// vehicle.toml with [hull] (and optionally [aero_drag]).
+    #[arg(long)]
+    vehicle: PathBuf,
+    /// Steady segments CSV as written by `wigbench replay` (columns speed_mps, drag_n, ...).
+    #[arg(long)]
+    segments: PathBuf,
+    /// Write a CSV report here.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+}
 
 /// Run `wigbench validate`.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("wigbench validate is not implemented yet")
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let vehicle = Vehicle::load(&args.vehicle)?;
+    let hull = HullParams::from_vehicle(&vehicle)?
+        .build()
+        .with_context(|| format!("{}: [hull]", args.vehicle.display()))?;
+    let aero = AeroDragSection::from_vehicle(&vehicle)?;
+    let predictor = Predictor { hull, aero };
+    let segments = read_segments(&args.segments)?;
+    if segments.is_empty() {
+        anyhow::bail!("{}: no segments", args.segments.display());
+    }
+    let rows = predictor.compare(&segments);
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::new(stdout.lock());
+    write_table(&rows, &mut out)?;
+    out.flush()?;
+    if let Some(path) = &args.csv {
+        let file = std::fs::File::create(path)
+            .with_context(|| format!("{}: cannot create report", path.display()))?;
+        write_csv(&rows, std::io::BufWriter::new(file))
+            .with_context(|| format!("{}: cannot write report", path.display()))?;
+    }
+    Ok(())
 }

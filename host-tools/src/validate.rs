@@ -1,1 +1,0 @@
-//! validate (work in progress).
