@@ -45,7 +45,8 @@ pub fn ittc1957(re: f64) -> Option<f64> {
     if !(re.is_finite() && re >= RE_MIN) {
         return None;
     }
-    let d = libm::log10(re) - 2.0;
+    // log10 through ln (one libm call cheaper than log10 on the sweep's hot path).
+    let d = libm::log(re) * core::f64::consts::LOG10_E - 2.0;
     Some(0.075 / (d * d))
 }
 

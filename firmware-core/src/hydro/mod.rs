@@ -106,7 +106,7 @@ pub struct Options {
     pub trim_scan_min_deg: f64,
     /// Highest trim of the scan, degrees.
     pub trim_scan_max_deg: f64,
-    /// Number of scan intervals.
+    /// Number of scan intervals (geometrically spaced: equal ratios of trim).
     pub trim_scan_steps: u32,
     /// Absolute tolerance of the trim root, degrees.
     pub trim_tol_deg: f64,
@@ -120,8 +120,8 @@ impl Default for Options {
             equilibrium: Equilibrium::General,
             trim_scan_min_deg: 0.25,
             trim_scan_max_deg: 30.0,
-            trim_scan_steps: 24,
-            trim_tol_deg: 1e-7,
+            trim_scan_steps: 12,
+            trim_tol_deg: 1e-6,
         }
     }
 }

@@ -18,7 +18,7 @@
 
 use super::flags::{Flag, Flags};
 use super::friction::FrictionLine;
-use super::roots::{brent, brent_with_values};
+use super::roots::brent_with_values;
 use super::{AeroLoad, Equilibrium, Hull, Options, Water};
 use crate::units::deg_to_rad;
 
@@ -110,11 +110,20 @@ impl SpeedResult {
     }
 }
 
+/// `x^y` for `x > 0` as `exp(y·ln x)`: relative error about `|y·ln x|·ε` (≈ 1e-15 here), at a
+/// fraction of the cost of `libm::pow`, whose correctly-rounded slow path dominated the sweep.
+#[inline]
+fn powf(x: f64, y: f64) -> f64 {
+    libm::exp(y * libm::log(x))
+}
+
 /// Invert `C_Lβ = C_L0 − 0.0065·β·C_L0^0.6` (β in degrees) for `C_L0 > 0`.
 ///
 /// `g(x) = x − k·x^0.6 − C_Lβ` (k = 0.0065β) is convex with `g(0) < 0`, so it has exactly one
-/// positive root, bracketed by `[C_Lβ, 2·(C_Lβ + k)]` for `k < 0.5` (β < 76°). `None` for
-/// non-positive or non-finite input or β outside `[0, 76]`.
+/// positive root, bracketed by `[C_Lβ, 2·(C_Lβ + k)]` for `k < 0.5` (β < 76°). Newton's method
+/// from the fixed-point start `C_Lβ + k·C_Lβ^0.6` (left of the root), kept inside the bracket by
+/// bisection, converges in a few steps. `None` for non-positive or non-finite input or β outside
+/// `[0, 75]`.
 pub fn cl0_from_cl_beta(cl_beta: f64, beta_deg: f64) -> Option<f64> {
     let k = 0.0065 * beta_deg;
     if !(cl_beta.is_finite() && cl_beta > 0.0 && (0.0..0.49).contains(&k)) {
@@ -123,9 +132,28 @@ pub fn cl0_from_cl_beta(cl_beta: f64, beta_deg: f64) -> Option<f64> {
     if k == 0.0 {
         return Some(cl_beta);
     }
-    let g = |x: f64| x - k * libm::pow(x, 0.6) - cl_beta;
-    let hi = 2.0 * (cl_beta + k);
-    brent(g, cl_beta, hi, 1e-15 * hi, 100).ok().map(|r| r.x)
+    let (mut lo, mut hi) = (cl_beta, 2.0 * (cl_beta + k));
+    let mut x = cl_beta + k * powf(cl_beta, 0.6);
+    for _ in 0..100 {
+        let x06 = powf(x, 0.6);
+        let g = x - k * x06 - cl_beta;
+        if g > 0.0 {
+            hi = x;
+        } else {
+            lo = x;
+        }
+        let dg = 1.0 - 0.6 * k * x06 / x;
+        let mut next = x - g / dg;
+        if !(next >= lo && next <= hi) {
+            next = 0.5 * (lo + hi);
+        }
+        // Quadratic convergence: a step of 1e-8 relative leaves ~1e-16.
+        if libm::fabs(next - x) <= 1e-8 * x {
+            return Some(next);
+        }
+        x = next;
+    }
+    None
 }
 
 /// Solve `C_L0 = τ^1.1·(0.0120·λ^0.5 + 0.0055·λ^2.5/Cv²)` for λ at trim `tau_deg`.
@@ -139,23 +167,28 @@ pub fn lambda_from_cl0(cl0: f64, tau_deg: f64, cv: f64) -> Option<f64> {
     if !(cl0 > 0.0 && tau_deg > 0.0 && cv > 0.0 && cl0.is_finite() && cv.is_finite()) {
         return None;
     }
-    lambda_from_cl0_a(cl0, libm::pow(tau_deg, 1.1), cv)
+    let a = powf(tau_deg, 1.1);
+    let q = 0.0055 / (cv * cv);
+    lambda_from_cl0_a(cl0, a, q, powf(cl0 / (q * a), 0.2), f64::NAN).map(|s| s * s)
 }
 
-fn lambda_from_cl0_a(cl0: f64, a: f64, cv: f64) -> Option<f64> {
-    let q = 0.0055 / (cv * cv);
+/// The root `s = sqrt(λ)` with `a = τ^1.1`, `q = 0.0055/Cv²` and `s2 = (C_L0/(q·a))^0.2`
+/// precomputed (`s2 = ∞`: use the loose bracket `[0, s1]`). Newton starts from `guess` when it lies inside the bracket (the previous trim's
+/// root, during a scan), else from the upper end.
+fn lambda_from_cl0_a(cl0: f64, a: f64, q: f64, s2: f64, guess: f64) -> Option<f64> {
     let s1 = cl0 / (0.012 * a);
-    let s2 = libm::pow(cl0 / (q * a), 0.2);
-    let mut hi = if s1 < s2 { s1 } else { s2 };
-    let mut lo = {
+    let (mut lo, mut hi) = if s2.is_finite() {
         let l1 = 0.5 * s1;
         let l2 = s2 * 0.870_550_563_296_124; // 2^-0.2
-        if l1 < l2 { l1 } else { l2 }
+        (if l1 < l2 { l1 } else { l2 }, if s1 < s2 { s1 } else { s2 })
+    } else {
+        // Loose bracket [0, s1] (caller has a good start).
+        (0.0, s1)
     };
-    if !(hi.is_finite() && lo > 0.0) {
+    if !(hi.is_finite() && hi > 0.0 && lo >= 0.0) {
         return None;
     }
-    let mut s = hi;
+    let mut s = if guess > lo && guess < hi { guess } else { hi };
     for _ in 0..100 {
         let s4 = (s * s) * (s * s);
         let p = a * (0.012 * s + q * s4 * s) - cl0;
@@ -169,8 +202,10 @@ fn lambda_from_cl0_a(cl0: f64, a: f64, cv: f64) -> Option<f64> {
         if !(next >= lo && next <= hi) {
             next = 0.5 * (lo + hi);
         }
-        if libm::fabs(next - s) <= 1e-14 * s {
-            return Some(next * next);
+        // Quadratic convergence: after a step of relative size 1e-8 the new iterate is good
+        // to about 1e-16 relative.
+        if libm::fabs(next - s) <= 1e-8 * s {
+            return Some(next);
         }
         s = next;
     }
@@ -179,19 +214,29 @@ fn lambda_from_cl0_a(cl0: f64, a: f64, cv: f64) -> Option<f64> {
 
 /// Everything that is fixed at one speed.
 struct Case {
+    /// Last λ root `sqrt(λ)`, the Newton start of the next trial trim (scan and Brent move in
+    /// small steps).
+    /// (root, ln τ, local exponent m = d ln F/d ln s) of the last λ solve.
+    guess: core::cell::Cell<(f64, f64, f64)>,
+    /// The last evaluation (trim, state): Brent's answer is usually its last point, so the
+    /// final state need not be computed again.
+    last: core::cell::Cell<Option<(f64, AtTrim)>>,
     v: f64,
     cv: f64,
     cl0: f64,
+    q: f64,
+    ln_cl0_over_q: f64,
+    sin_eps: f64,
+    cos_eps: f64,
     load: f64,
     beta: f64,
     b: f64,
-    cos_beta: f64,
+    b_over_nu: f64,
+    /// `ρ·b²/(2·cosβ)`: D_f = (C_f + ΔC_f)·friction_factor·V1²·λ.
+    friction_factor: f64,
     a: f64,
     lcg: f64,
-    eps: f64,
     f: f64,
-    rho: f64,
-    nu: f64,
     friction: FrictionLine,
     delta_cf: f64,
     equilibrium: Equilibrium,
@@ -199,6 +244,7 @@ struct Case {
 }
 
 /// Quantities at one trial trim.
+#[derive(Clone, Copy)]
 struct AtTrim {
     lambda: f64,
     v1: f64,
@@ -213,30 +259,60 @@ struct AtTrim {
 
 impl Case {
     fn at(&self, tau_deg: f64) -> Option<AtTrim> {
+        if let Some((t, s)) = self.last.get() {
+            if t == tau_deg {
+                return Some(s);
+            }
+        }
+        let ln_tau = libm::log(tau_deg);
+        self.at_with(tau_deg, ln_tau, libm::exp(1.1 * ln_tau))
+    }
+
+    /// [`Case::at`] with `ln τ` and `τ^1.1` supplied (the scan steps them geometrically).
+    fn at_with(&self, tau_deg: f64, ln_tau: f64, a11: f64) -> Option<AtTrim> {
         let t = deg_to_rad(tau_deg);
         let (sin_t, cos_t) = libm::sincos(t);
-        let a11 = libm::pow(tau_deg, 1.1);
-        let lambda = lambda_from_cl0_a(self.cl0, a11, self.cv)?;
-        let x = 0.012 * libm::sqrt(lambda) * a11;
-        let arg = 1.0 - (x - 0.0065 * self.beta * libm::pow(x, 0.6)) / (lambda * cos_t);
+        let inv_cos = 1.0 / cos_t;
+        // Predict the root from the last one: F(s) = 0.012·s + q·s⁵ behaves locally as s^m,
+        // and F = C_L0/τ^1.1, so s scales as τ^(−1.1/m).
+        let (s_prev, ln_tau_prev, m_prev) = self.guess.get();
+        let guess = s_prev * libm::exp(-1.1 / m_prev * (ln_tau - ln_tau_prev));
+        let s1 = self.cl0 / (0.012 * a11);
+        // With a previous root to start from, [0, s1] is bracket enough (p(0) < 0 < p(s1));
+        // without one, the tight bracket needs s2 = (C_L0/(q·τ^1.1))^0.2.
+        let s2 = if guess > 0.0 && guess < s1 {
+            f64::INFINITY
+        } else {
+            libm::exp(0.2 * (self.ln_cl0_over_q - 1.1 * ln_tau))
+        };
+        let root = lambda_from_cl0_a(self.cl0, a11, self.q, s2, guess)?;
+        let lin = 0.012 * root;
+        let quint = self.q * (root * root) * (root * root) * root;
+        self.guess
+            .set((root, ln_tau, (lin + 5.0 * quint) / (lin + quint)));
+        let lambda = root * root;
+        let inv_lambda = 1.0 / lambda;
+        // x = 0.012·λ^0.5·τ^1.1, and x^0.6 through ln x.
+        let x = 0.012 * root * a11;
+        let x06 = libm::exp(0.6 * libm::log(x));
+        let arg = 1.0 - (x - 0.0065 * self.beta * x06) * inv_lambda * inv_cos;
         if arg.is_nan() || arg <= 0.0 {
             return None;
         }
         let v1 = self.v * libm::sqrt(arg);
-        let re = v1 * lambda * self.b / self.nu;
+        let re = v1 * lambda * self.b_over_nu;
         let cf = self.friction.cf(re)?;
-        let df = (cf + self.delta_cf) * self.rho * v1 * v1 * lambda * self.b * self.b
-            / (2.0 * self.cos_beta);
-        let d = self.load * sin_t / cos_t + df / cos_t;
-        let r = self.cv / lambda;
+        let df = (cf + self.delta_cf) * self.friction_factor * v1 * v1 * lambda;
+        let d = (self.load * sin_t + df) * inv_cos;
+        let r = self.cv * inv_lambda;
         let cp = 0.75 - 1.0 / (5.21 * r * r + 2.39);
         let lp = cp * lambda * self.b;
         let c = self.lcg - lp;
         let hydro = match self.equilibrium {
             Equilibrium::Simple => self.load * c,
             Equilibrium::General => {
-                let s_te = libm::sin(t + self.eps);
-                self.load * ((1.0 - sin_t * s_te) * c / cos_t - self.f * sin_t)
+                let s_te = sin_t * self.cos_eps + cos_t * self.sin_eps;
+                self.load * ((1.0 - sin_t * s_te) * c * inv_cos - self.f * sin_t)
                     + df * (self.a - self.f)
             }
         };
@@ -244,7 +320,7 @@ impl Case {
         if !moment.is_finite() {
             return None;
         }
-        Some(AtTrim {
+        let state = AtTrim {
             lambda,
             v1,
             re,
@@ -254,7 +330,9 @@ impl Case {
             lp,
             c,
             moment,
-        })
+        };
+        self.last.set(Some((tau_deg, state)));
+        Some(state)
     }
 
     fn moment(&self, tau_deg: f64) -> f64 {
@@ -324,36 +402,55 @@ pub fn solve(
     };
     let beta = deg_to_rad(hull.deadrise_deg);
     let tan_beta = libm::tan(beta);
+    let q = 0.0055 / (cv * cv);
+    let eps = deg_to_rad(hull.thrust_angle_deg);
     let case = Case {
+        guess: core::cell::Cell::new((f64::NAN, 0.0, 1.0)),
+        last: core::cell::Cell::new(None),
         v: speed_mps,
         cv,
         cl0,
+        q,
+        ln_cl0_over_q: libm::log(cl0 / q),
+        sin_eps: libm::sin(eps),
+        cos_eps: libm::cos(eps),
         load,
         beta: hull.deadrise_deg,
         b,
-        cos_beta: libm::cos(beta),
+        b_over_nu: b / water.nu_m2_s,
+        friction_factor: water.rho_kg_m3 * b * b / (2.0 * libm::cos(beta)),
         a: hull.vcg_m - 0.25 * b * tan_beta,
         lcg: hull.lcg_m,
-        eps: deg_to_rad(hull.thrust_angle_deg),
         f: hull.thrust_offset_m,
-        rho: water.rho_kg_m3,
-        nu: water.nu_m2_s,
         friction: opts.friction,
         delta_cf: opts.delta_cf,
         equilibrium: opts.equilibrium,
         m_aero: aero.pitch_moment_nm,
     };
 
-    // Sign-change scan over trim.
+    // Sign-change scan over trim, geometric spacing (equal steps in ln τ: λ depends on τ^1.1,
+    // and the low trims of fast, light hulls get as fine a grid as the high ones).
     let n = opts.trim_scan_steps;
-    let step = (opts.trim_scan_max_deg - opts.trim_scan_min_deg) / f64::from(n);
+    let ratio =
+        libm::exp(libm::log(opts.trim_scan_max_deg / opts.trim_scan_min_deg) / f64::from(n));
+    let ln_ratio = libm::log(ratio);
+    let mut tau = opts.trim_scan_min_deg;
+    let mut ln_tau = libm::log(tau);
+    let mut a11 = libm::exp(1.1 * ln_tau);
+    let a11_ratio = libm::exp(1.1 * ln_ratio);
     let mut prev: Option<(f64, f64)> = None;
     let mut stable: Option<(f64, f64, f64, f64)> = None;
     let mut unstable: Option<(f64, f64, f64, f64)> = None;
     let mut crossings = 0u32;
     for i in 0..=n {
-        let tau = opts.trim_scan_min_deg + step * f64::from(i);
-        let m = case.moment(tau);
+        if i > 0 {
+            tau *= ratio;
+            ln_tau += ln_ratio;
+            a11 *= a11_ratio;
+        }
+        let m = case
+            .at_with(tau, ln_tau, a11)
+            .map_or(f64::NAN, |s| s.moment);
         if !m.is_finite() {
             prev = None;
             continue;
@@ -395,7 +492,7 @@ pub fn solve(
     let half_diff = b * tan_beta / (2.0 * core::f64::consts::PI * tan_t);
     let lk = s.lambda * b + half_diff;
     let lc = s.lambda * b - half_diff;
-    let thrust = (load * sin_t + s.df) / libm::cos(case.eps);
+    let thrust = (load * sin_t + s.df) / case.cos_eps;
     let planing = Planing {
         trim_deg: tau,
         lambda: s.lambda,
