@@ -1,1 +1,0 @@
-//! replay (work in progress).
