@@ -182,3 +182,80 @@ fn bad_input_and_no_equilibrium_are_values() {
     assert_eq!(n, 2);
     assert_eq!(out[1].speed_mps, 10.0);
 }
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(128))]
+
+        /// For any physical hull and speed: no panic; an equilibrium, when reported, satisfies
+        /// the lift equation (λ root), eq. 35 (trim root) and the wetted-length relations, and
+        /// `valid` implies every range check passed.
+        #[test]
+        fn reported_states_satisfy_the_equations(
+            mass in 1.0f64..50_000.0,
+            beam in 0.05f64..6.0,
+            deadrise in 0.0f64..35.0,
+            lcg_frac in 0.1f64..1.5,
+            vcg_frac in 0.0f64..0.6,
+            eps in -5.0f64..8.0,
+            f_frac in -0.2f64..0.2,
+            cv in 0.3f64..15.0,
+            lift in 0.0f64..0.9,
+        ) {
+            let water = Water::FRESH_20C;
+            let hull = Hull {
+                weight_n: mass * water.g_m_s2,
+                beam_m: beam,
+                deadrise_deg: deadrise,
+                lcg_m: lcg_frac * 2.0 * beam,
+                vcg_m: vcg_frac * beam,
+                length_m: 6.0 * beam,
+                thrust_angle_deg: eps,
+                thrust_offset_m: f_frac * beam,
+            };
+            let v = cv * libm::sqrt(water.g_m_s2 * beam);
+            let opts = Options::default();
+            let r = solve(&hull, &water, v, AeroLoad::lift_fraction(hull.weight_n, lift), &opts);
+            prop_assert!((r.cv - cv).abs() < 1e-9 * cv);
+            match r.planing {
+                None => prop_assert!(!r.valid() && (r.flags.contains(Flag::NoEquilibrium))),
+                Some(p) => {
+                    let load = hull.weight_n * (1.0 - lift);
+                    prop_assert!((p.hull_load_n - load).abs() < 1e-9 * load);
+                    // Lift equation: C_Lβ from C_L0, C_L0 from λ and τ.
+                    let cl_beta = load / (0.5 * water.rho_kg_m3 * v * v * beam * beam);
+                    let cl0_back = libm::pow(p.trim_deg, 1.1)
+                        * (0.012 * libm::sqrt(p.lambda)
+                            + 0.0055 * libm::pow(p.lambda, 2.5) / (cv * cv));
+                    prop_assert!((cl0_back / p.cl0 - 1.0).abs() < 1e-9);
+                    let clb_back = p.cl0 - 0.0065 * deadrise * libm::pow(p.cl0, 0.6);
+                    prop_assert!((clb_back / cl_beta - 1.0).abs() < 1e-9);
+                    // Eq. 35 residual, relative to the size of its terms.
+                    let t = crate::units::deg_to_rad(p.trim_deg);
+                    let e = crate::units::deg_to_rad(eps);
+                    let f = hull.thrust_offset_m;
+                    let m = load * ((1.0 - libm::sin(t) * libm::sin(t + e)) * p.c_m / libm::cos(t)
+                        - f * libm::sin(t))
+                        + p.friction_drag_n * (p.a_m - f);
+                    let scale = load * (p.c_m.abs() + hull.lcg_m + f.abs()) + p.friction_drag_n * (p.a_m.abs() + f.abs());
+                    // Trim found to 1e-6 deg: the residual is that small times dM/dτ.
+                    prop_assert!(m.abs() < 1e-4 * scale, "residual {} scale {}", m, scale);
+                    // Lk − Lc = b·tanβ/(π·tanτ), (Lk + Lc)/2b = λ.
+                    let diff = beam * libm::tan(crate::units::deg_to_rad(deadrise)) / (core::f64::consts::PI * libm::tan(t));
+                    prop_assert!((p.keel_wetted_m - p.chine_wetted_m - diff).abs() < 1e-9 * (1.0 + diff));
+                    prop_assert!(((p.keel_wetted_m + p.chine_wetted_m) / (2.0 * beam) - p.lambda).abs() < 1e-9 * p.lambda);
+                    prop_assert!(p.drag_n > 0.0 && p.friction_drag_n > 0.0 && p.v1_mps > 0.0);
+                    if r.valid() {
+                        prop_assert!((0.6..=13.0).contains(&cv));
+                        prop_assert!((2.0..=15.0).contains(&p.trim_deg));
+                        prop_assert!(p.lambda <= 4.0 && deadrise <= 30.0);
+                        prop_assert!(p.chine_wetted_m > 0.0 && p.keel_wetted_m <= hull.length_m);
+                    }
+                }
+            }
+        }
+    }
+}

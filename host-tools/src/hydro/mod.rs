@@ -295,3 +295,68 @@ impl AeroDragSection {
         0.5 * self.rho_air_kg_m3 * speed_mps * speed_mps * self.cd_area_m2
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    const TEXT: &str = "mass_kg = 5.4\n[hull]\nbeam_m = 0.25\ndeadrise_deg = 15.0\nlcg_m = 0.457\n\
+                        vcg_m = 0.06\nlength_m = 1.125\n[aero_drag]\ncd_area_m2 = 0.02\n";
+
+    #[test]
+    fn file_then_flags() {
+        let v = Vehicle::parse(TEXT, Path::new("v.toml")).unwrap();
+        let mut p = HullParams::from_vehicle(&v).unwrap();
+        let c = p.build().unwrap();
+        // Weight from the top-level mass with g0; defaults: fresh water 20 °C, ITTC, general.
+        assert!((c.hull.weight_n - 5.4 * 9.806_65).abs() < 1e-12);
+        assert_eq!(c.water, Water::FRESH_20C);
+        assert_eq!(c.options.friction, FrictionLine::Ittc1957);
+        assert_eq!(c.options.equilibrium, Equilibrium::General);
+        // A flag weight replaces the file's mass; other flags override single keys.
+        p.override_with(&HullParams {
+            weight_n: Some(100.0),
+            beam_m: Some(0.3),
+            friction: Some("schoenherr".into()),
+            ..HullParams::default()
+        });
+        let c = p.build().unwrap();
+        assert_eq!(c.hull.weight_n, 100.0);
+        assert_eq!(c.hull.beam_m, 0.3);
+        assert_eq!(c.hull.lcg_m, 0.457);
+        assert_eq!(c.options.friction, FrictionLine::Schoenherr);
+        let a = AeroDragSection::from_vehicle(&v).unwrap().unwrap();
+        // ½·1.225·10²·0.02 = 1.225 N.
+        assert!((a.drag_n(10.0) - 1.225).abs() < 1e-12);
+    }
+
+    #[test]
+    fn errors_name_the_parameter() {
+        let e = HullParams::default().build().unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "missing hull parameter mass_kg (or weight_n) (set it in [hull] of vehicle.toml or by flag)"
+        );
+        let v = Vehicle::parse(TEXT, Path::new("v.toml")).unwrap();
+        let mut p = HullParams::from_vehicle(&v).unwrap();
+        p.beam_m = Some(-1.0);
+        assert!(p.build().unwrap_err().to_string().contains("beam_m = -1"));
+        p.beam_m = Some(0.25);
+        p.friction = Some("blasius".into());
+        assert!(
+            p.build()
+                .unwrap_err()
+                .to_string()
+                .contains("ittc57, schoenherr")
+        );
+        let bad = Vehicle::parse("[hull]\nbeam = 1\n", Path::new("w.toml")).unwrap();
+        let e = HullParams::from_vehicle(&bad).unwrap_err().to_string();
+        assert!(
+            e.starts_with("w.toml: section [hull]") && e.contains("beam"),
+            "{e}"
+        );
+        let neg = Vehicle::parse("[aero_drag]\ncd_area_m2 = -1\n", Path::new("w.toml")).unwrap();
+        assert!(AeroDragSection::from_vehicle(&neg).is_err());
+    }
+}
