@@ -302,3 +302,33 @@ fn table_and_errors() {
     let msg = String::from_utf8(missing.stderr).unwrap();
     assert!(msg.contains("missing hull parameter beam_m"), "{msg}");
 }
+
+#[test]
+fn aerodynamic_lift_unloads_the_hull() {
+    let run = |extra: &[&str]| -> Value {
+        let mut args = vec![
+            "hydro",
+            "savitsky",
+            "--vehicle",
+            "logs/thesis-model/vehicle.toml",
+            "--speed",
+            "12kn",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        json_lines(&args).remove(0)
+    };
+    let all_on_hull = run(&[]);
+    // L = W·(V/V_to)² with V_to = 30 kn: at 12 kn the wing carries 16 % of 5.4 kgf.
+    let quadratic = run(&["--lift-takeoff-speed", "30kn"]);
+    let fraction = run(&["--lift-fraction", "0.16"]);
+    let w = 5.4 * firmware_core::units::G0;
+    for r in [&quadratic, &fraction] {
+        assert!(
+            (r["hull_load_n"].as_f64().unwrap() - 0.84 * w).abs() < 1e-9,
+            "{r}"
+        );
+        assert!(r["drag_n"].as_f64().unwrap() < all_on_hull["drag_n"].as_f64().unwrap());
+    }
+    assert_eq!(quadratic["drag_n"], fraction["drag_n"]);
+}

@@ -90,6 +90,10 @@ struct SavitskyArgs {
     /// Aerodynamic lift as a fraction of the weight (0 = all weight on the hull).
     #[arg(long = "lift-fraction")]
     lift_fraction: Option<f64>,
+    /// Lift grows as V² and equals the weight at this speed (e.g. 30kn); overrides
+    /// --lift-fraction.
+    #[arg(long = "lift-takeoff-speed")]
+    lift_takeoff_speed: Option<String>,
     /// Print one JSON object per speed instead of the table.
     #[arg(long)]
     json: bool,
@@ -130,6 +134,7 @@ fn savitsky(a: SavitskyArgs) -> anyhow::Result<()> {
         delta_cf: a.delta_cf,
         equilibrium: a.equilibrium.clone(),
         lift_fraction: a.lift_fraction,
+        lift_takeoff_speed_mps: quantity(&a.lift_takeoff_speed, "lift-takeoff-speed", Dim::Speed)?,
     };
     params.override_with(&flags);
     let config = params.build()?;

@@ -85,6 +85,34 @@ pub struct HullParams {
     /// Aerodynamic lift as a fraction of the weight, constant with speed (default 0: all weight
     /// on the hull). Placeholder until the aero core provides lift.
     pub lift_fraction: Option<f64>,
+    /// Instead of a constant fraction: lift grows as V² and carries the whole weight at this
+    /// speed, m/s (`L = W·min(1, (V/V_to)²)`). A placeholder until the aero core provides lift.
+    pub lift_takeoff_speed_mps: Option<f64>,
+}
+
+/// How the aerodynamic lift at a speed is taken (until the aero core provides it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LiftModel {
+    /// `L = fraction·W` at every speed (0: all weight on the hull).
+    Fraction(f64),
+    /// `L = W·min(1, (V/V_to)²)`.
+    Quadratic {
+        /// Speed at which the lift equals the weight, m/s.
+        takeoff_mps: f64,
+    },
+}
+
+impl LiftModel {
+    /// Lift fraction of the weight at `speed_mps`.
+    pub fn fraction(&self, speed_mps: f64) -> f64 {
+        match *self {
+            LiftModel::Fraction(f) => f,
+            LiftModel::Quadratic { takeoff_mps } => {
+                let r = speed_mps / takeoff_mps;
+                (r * r).min(1.0)
+            }
+        }
+    }
 }
 
 /// A complete, checked hull configuration.
@@ -96,8 +124,8 @@ pub struct HullConfig {
     pub water: Water,
     /// Solver options.
     pub options: Options,
-    /// Constant aerodynamic lift fraction of the weight.
-    pub lift_fraction: f64,
+    /// Aerodynamic lift model.
+    pub lift: LiftModel,
 }
 
 impl HullParams {
@@ -133,7 +161,8 @@ impl HullParams {
             friction,
             delta_cf,
             equilibrium,
-            lift_fraction
+            lift_fraction,
+            lift_takeoff_speed_mps
         );
     }
 
@@ -227,7 +256,15 @@ impl HullParams {
             }
         };
         let dcf = self.delta_cf.unwrap_or(0.0);
-        let lift = self.lift_fraction.unwrap_or(0.0);
+        let lift = match (self.lift_takeoff_speed_mps, self.lift_fraction) {
+            (Some(v), _) => LiftModel::Quadratic {
+                takeoff_mps: check(v, "lift_takeoff_speed_mps", v > 0.0, "a positive speed")?,
+            },
+            (None, f) => {
+                let f = f.unwrap_or(0.0);
+                LiftModel::Fraction(check(f, "lift_fraction", f >= 0.0, "a fraction >= 0")?)
+            }
+        };
         Ok(HullConfig {
             hull,
             water,
@@ -237,15 +274,21 @@ impl HullParams {
                 equilibrium,
                 ..Options::default()
             },
-            lift_fraction: check(lift, "lift_fraction", lift >= 0.0, "a fraction >= 0")?,
+            lift,
         })
     }
 }
 
 impl HullConfig {
-    /// The Savitsky result at one speed (m/s).
+    /// The Savitsky result at one speed (m/s) with the configured lift model.
     pub fn solve(&self, speed_mps: f64) -> SpeedResult {
-        let aero = AeroLoad::lift_fraction(self.hull.weight_n, self.lift_fraction);
+        let aero = AeroLoad::lift_fraction(self.hull.weight_n, self.lift.fraction(speed_mps));
+        self.solve_with(speed_mps, aero)
+    }
+
+    /// The Savitsky result at one speed with an aerodynamic load from elsewhere (the aero
+    /// core's lift and pitching moment about the CG).
+    pub fn solve_with(&self, speed_mps: f64, aero: AeroLoad) -> SpeedResult {
         solve(&self.hull, &self.water, speed_mps, aero, &self.options)
     }
 
