@@ -55,6 +55,15 @@ fn main() {
     let speeds: Vec<f64> = (0..N)
         .map(|i| knots_to_mps(2.0 + 26.0 * i as f64 / (N - 1) as f64))
         .collect();
+    let mut out_coarse = vec![
+        SpeedResult {
+            speed_mps: 0.0,
+            cv: 0.0,
+            flags: Default::default(),
+            planing: None,
+        };
+        N
+    ];
     let mut out = vec![
         SpeedResult {
             speed_mps: 0.0,
@@ -80,6 +89,26 @@ fn main() {
             .sum()
     };
     let t_sweep = chunked(&speeds, &mut run_sweep);
+    // The same with a coarser trim scan (8 instead of 12 geometric intervals), to show what
+    // the scan costs.
+    let coarse = Options {
+        trim_scan_steps: 8,
+        ..opts
+    };
+    let t_coarse = chunked(&speeds, |chunk| {
+        let n = sweep(
+            &hull,
+            &water,
+            black_box(chunk),
+            |_| AeroLoad::NONE,
+            &coarse,
+            &mut out_coarse,
+        );
+        out_coarse[..n]
+            .iter()
+            .filter_map(|r| r.planing.map(|p| p.drag_n))
+            .sum()
+    });
     let wall = Instant::now();
     black_box(run_sweep(&speeds));
     let t_wall = wall.elapsed();
@@ -109,6 +138,10 @@ fn main() {
         "  full equilibrium sweep: {:>9.3} ms  ({:.2} us/speed; {solved} solved, {valid} valid)",
         t_sweep.as_secs_f64() * 1e3,
         t_sweep.as_secs_f64() * 1e6 / N as f64
+    );
+    println!(
+        "  same with an 8-interval trim scan: {:>9.3} ms",
+        t_coarse.as_secs_f64() * 1e3
     );
     println!(
         "  (one whole-sweep wall-clock run on this shared machine: {:.3} ms)",

@@ -276,7 +276,9 @@ impl Case {
         // Predict the root from the last one: F(s) = 0.012·s + q·s⁵ behaves locally as s^m,
         // and F = C_L0/τ^1.1, so s scales as τ^(−1.1/m).
         let (s_prev, ln_tau_prev, m_prev) = self.guess.get();
-        let guess = s_prev * libm::exp(-1.1 / m_prev * (ln_tau - ln_tau_prev));
+        // Only a Newton start: exp(z) to second order is plenty.
+        let z = -1.1 / m_prev * (ln_tau - ln_tau_prev);
+        let guess = s_prev * (1.0 + z * (1.0 + 0.5 * z));
         let s1 = self.cl0 / (0.012 * a11);
         // With a previous root to start from, [0, s1] is bracket enough (p(0) < 0 < p(s1));
         // without one, the tight bracket needs s2 = (C_L0/(q·τ^1.1))^0.2.
