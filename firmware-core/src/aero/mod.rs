@@ -58,6 +58,8 @@ impl core::fmt::Display for AeroError {
     }
 }
 
+impl core::error::Error for AeroError {}
+
 /// Aerodynamic coefficients of one case (on the surface's area S and mean chord).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Coefficients {

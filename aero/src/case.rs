@@ -1,0 +1,354 @@
+//! Cases, sweeps and derivatives of a configuration (wing, optional endplates and tail).
+//!
+//! Attitude and datum: the body is pitched nose-up by α about the wing's root trailing edge,
+//! whose height above the ground is h = (h/c) · c_root (equations.md §3: h/c is the
+//! trailing-edge height over the chord). The ground is parallel to the freestream.
+//!
+//! Factorisation reuse (one LU per geometry and height):
+//! * out of ground effect the lattice is built once at zero pitch and α is the freestream angle,
+//!   so a whole α sweep is one assembly, one LU and one multi-column solve (the wake legs then
+//!   run along the body x axis, as in AVL; against pitching the geometry this changes C_L by
+//!   < 0.1 % at α = 4°, see the tests);
+//! * in ground effect the attitude changes the geometry relative to the ground (the leading
+//!   edge rises by c sin α), so each (α, h) is its own lattice and LU; derivatives and extra
+//!   right-hand sides reuse it.
+//!
+//! Profile drag: [`firmware_core::aero::friction`] at Re = V c̄ / ν.
+
+use firmware_core::aero::Coefficients;
+use firmware_core::aero::friction;
+use firmware_core::aero::geometry::{Attitude, GridSpec, SurfaceSpec};
+use firmware_core::aero::lattice::Field;
+use firmware_core::aero::loads::{self, ForceSegments};
+use firmware_core::aero::thesis;
+use firmware_core::aero::vec3::Vec3;
+use firmware_core::units::deg_to_rad;
+
+use crate::{Error, Lattice, Solver, Timings, near_field};
+
+/// Which ground-effect model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// Image lattice folded into the influence matrix (default).
+    Image,
+    /// The thesis: out-of-ground VLM times its σ factors (equations.md §3), for reproduction.
+    Thesis,
+}
+
+/// A configuration to analyse.
+#[derive(Debug, Clone)]
+pub struct Aircraft {
+    /// Main wing (reference area, chord and height datum).
+    pub wing: SurfaceSpec,
+    /// Its lattice.
+    pub grid: GridSpec,
+    /// Optional horizontal tail and its lattice.
+    pub tail: Option<(SurfaceSpec, GridSpec)>,
+    /// Which bound segments carry force.
+    pub force_segments: ForceSegments,
+    /// Moment reference point, body frame, m.
+    pub moment_ref: Vec3,
+    /// Reynolds number for the profile drag (on the mean aerodynamic chord).
+    pub reynolds: f64,
+    /// Core cut-off radius as a fraction of the root chord.
+    pub core_over_c: f64,
+}
+
+impl Aircraft {
+    /// Reference area S (wing planform), m².
+    pub fn area(&self) -> f64 {
+        self.wing.area()
+    }
+    /// Reference chord (wing mean aerodynamic chord), m.
+    pub fn chord(&self) -> f64 {
+        self.wing.mac()
+    }
+    /// Endplate height over root chord.
+    pub fn he_over_c(&self) -> f64 {
+        self.wing.endplate_height / self.wing.root_chord
+    }
+
+    fn parts(&self) -> Vec<(SurfaceSpec, GridSpec)> {
+        let mut v = vec![(self.wing, self.grid)];
+        if let Some(t) = self.tail {
+            v.push(t);
+        }
+        v
+    }
+
+    fn field(&self, ground: bool) -> Field {
+        Field {
+            ground,
+            core: self.core_over_c * self.wing.root_chord,
+        }
+    }
+
+    /// Attitude for pitch `alpha` (rad) and `h_over_c` (None: out of ground effect).
+    pub fn attitude(&self, alpha: f64, h_over_c: Option<f64>) -> Attitude {
+        Attitude {
+            pitch: alpha,
+            pivot: self.wing.root_te(),
+            height: h_over_c.unwrap_or(0.0) * self.wing.root_chord,
+        }
+    }
+
+    /// Profile-drag coefficient (turbulent flat plate with form factor, endplates included).
+    pub fn cd0(&self) -> f64 {
+        let tip = self.wing.root_chord * self.wing.taper;
+        let ep = 2.0 * self.wing.endplate_height * tip / self.area();
+        let mut cd0 = friction::profile_drag(self.reynolds, self.wing.section.t, ep);
+        if let Some((t, _)) = &self.tail {
+            let re_t = self.reynolds * t.mac() / self.chord();
+            cd0 += friction::profile_drag(re_t, t.section.t, 0.0) * t.area() / self.area();
+        }
+        cd0
+    }
+
+    /// Build and factorise the lattice at pitch `alpha` (rad) and height.
+    pub fn solver(&self, alpha: f64, h_over_c: Option<f64>) -> Result<Solver, Error> {
+        if let Some(h) = h_over_c {
+            if !(h.is_finite() && h > 0.0) {
+                return Err(Error::Config(format!(
+                    "h/c must be positive (or inf), got {h}"
+                )));
+            }
+        }
+        let t0 = std::time::Instant::now();
+        let lat = Lattice::build(&self.parts(), &self.attitude(alpha, h_over_c))?;
+        let mut s = Solver::new(lat, self.field(h_over_c.is_some()))?;
+        s.timings.assembly += t0.elapsed() - s.timings.assembly - s.timings.factorisation;
+        Ok(s)
+    }
+
+    /// Coefficients from a factorised lattice for freestream angles `deltas` (rad).
+    pub fn evaluate(
+        &self,
+        solver: &Solver,
+        deltas: &[f64],
+        timings: &mut Timings,
+    ) -> Result<Vec<Coefficients>, Error> {
+        let t0 = std::time::Instant::now();
+        let gammas = solver.solve(deltas);
+        let t1 = std::time::Instant::now();
+        let reference = solver.lattice.attitude.to_ground(self.moment_ref);
+        let views = solver.lattice.views();
+        let mut out = Vec::with_capacity(deltas.len());
+        for (g, &d) in gammas.iter().zip(deltas) {
+            let f = near_field(
+                &solver.lattice,
+                g,
+                loads::freestream(d),
+                &solver.field,
+                self.force_segments,
+                reference,
+            )?;
+            let t = loads::trefftz(&views, g, &solver.field)?;
+            out.push(firmware_core::aero::coefficients(
+                &f,
+                &t,
+                d,
+                self.area(),
+                self.chord(),
+            ));
+        }
+        timings.solves += t1 - t0;
+        timings.loads += t1.elapsed();
+        Ok(out)
+    }
+
+    /// Image-method coefficients for every α (rad) at one height; returns them and the timings.
+    pub fn image_sweep(
+        &self,
+        alphas: &[f64],
+        h_over_c: Option<f64>,
+    ) -> Result<(Vec<Coefficients>, Timings), Error> {
+        let mut tim = Timings::default();
+        match h_over_c {
+            None => {
+                let s = self.solver(0.0, None)?;
+                tim.assembly += s.timings.assembly;
+                tim.factorisation += s.timings.factorisation;
+                let c = self.evaluate(&s, alphas, &mut tim)?;
+                Ok((c, tim))
+            }
+            Some(_) => {
+                let mut out = Vec::with_capacity(alphas.len());
+                for &a in alphas {
+                    let s = self.solver(a, h_over_c)?;
+                    tim.assembly += s.timings.assembly;
+                    tim.factorisation += s.timings.factorisation;
+                    out.extend(self.evaluate(&s, &[0.0], &mut tim)?);
+                }
+                Ok((out, tim))
+            }
+        }
+    }
+
+    /// Full results (with profile drag) for an α sweep (degrees) at each height.
+    pub fn sweep(
+        &self,
+        alphas_deg: &[f64],
+        heights: &[Option<f64>],
+        method: Method,
+    ) -> Result<(Vec<CaseResult>, Timings), Error> {
+        let alphas: Vec<f64> = alphas_deg.iter().map(|a| deg_to_rad(*a)).collect();
+        let cd0 = self.cd0();
+        let mut out = Vec::new();
+        let mut tim = Timings::default();
+        let oge = if method == Method::Thesis {
+            let (c, t) = self.image_sweep(&alphas, None)?;
+            add(&mut tim, &t);
+            Some(c)
+        } else {
+            None
+        };
+        let unknowns = self.unknowns()?;
+        for &h in heights {
+            let coeffs = match (&oge, method) {
+                (Some(c), _) => c
+                    .iter()
+                    .map(|c| self.thesis_scale(c, h))
+                    .collect::<Vec<_>>(),
+                _ => {
+                    let (c, t) = self.image_sweep(&alphas, h)?;
+                    add(&mut tim, &t);
+                    c
+                }
+            };
+            for (c, &a) in coeffs.iter().zip(alphas_deg) {
+                out.push(CaseResult::new(a, h, c, cd0, unknowns, method));
+            }
+        }
+        Ok((out, tim))
+    }
+
+    /// The thesis's σ scaling of an out-of-ground result (equations.md §3).
+    pub fn thesis_scale(&self, oge: &Coefficients, h_over_c: Option<f64>) -> Coefficients {
+        let ar = self.wing.aspect_ratio();
+        let (cl, cdi) = thesis::scale(oge.cl, h_over_c, self.he_over_c(), ar);
+        Coefficients {
+            cl,
+            cdi,
+            cl_trefftz: cl,
+            cdi_trefftz: cdi,
+            ..*oge
+        }
+    }
+
+    /// Number of unknowns of this configuration's lattice.
+    pub fn unknowns(&self) -> Result<usize, Error> {
+        let mut n = 0;
+        for (s, g) in self.parts() {
+            n += firmware_core::aero::geometry::layout(&s, &g)?.rings();
+        }
+        Ok(n)
+    }
+
+    /// C_Lα, C_mα (per rad) and C_Lh, C_mh (per unit h/c) by central differences about
+    /// (α, h/c), image method: steps 0.5° and 0.01 (h/c), the height step shrunk to h/4 when
+    /// closer to the ground. Out of ground effect C_Lh = C_mh = 0.
+    pub fn derivatives(&self, alpha_deg: f64, h_over_c: Option<f64>) -> Result<Derivatives, Error> {
+        let a = deg_to_rad(alpha_deg);
+        let da = deg_to_rad(0.5);
+        let one = |al: f64, h: Option<f64>| -> Result<Coefficients, Error> {
+            let (c, _) = self.image_sweep(&[al], h)?;
+            Ok(c[0])
+        };
+        let (p, m) = (one(a + da, h_over_c)?, one(a - da, h_over_c)?);
+        let mut d = Derivatives {
+            cl_alpha: (p.cl - m.cl) / (2.0 * da),
+            cm_alpha: (p.cm - m.cm) / (2.0 * da),
+            cl_h: 0.0,
+            cm_h: 0.0,
+        };
+        if let Some(h) = h_over_c {
+            let dh = (0.25 * h).min(0.01);
+            let (p, m) = (one(a, Some(h + dh))?, one(a, Some(h - dh))?);
+            d.cl_h = (p.cl - m.cl) / (2.0 * dh);
+            d.cm_h = (p.cm - m.cm) / (2.0 * dh);
+        }
+        Ok(d)
+    }
+}
+
+fn add(t: &mut Timings, o: &Timings) {
+    t.assembly += o.assembly;
+    t.factorisation += o.factorisation;
+    t.solves += o.solves;
+    t.loads += o.loads;
+}
+
+/// Stability derivatives (image method).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Derivatives {
+    /// ∂C_L/∂α, per rad.
+    pub cl_alpha: f64,
+    /// ∂C_m/∂α, per rad.
+    pub cm_alpha: f64,
+    /// ∂C_L/∂(h/c).
+    pub cl_h: f64,
+    /// ∂C_m/∂(h/c).
+    pub cm_h: f64,
+}
+
+/// One case's result, as printed and written.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct CaseResult {
+    /// Pitch, degrees.
+    pub alpha_deg: f64,
+    /// Trailing-edge height over root chord (None: out of ground effect).
+    pub h_over_c: Option<f64>,
+    /// Lift coefficient.
+    pub cl: f64,
+    /// Induced drag, near field (Kutta–Joukowski).
+    pub cdi: f64,
+    /// Induced drag, Trefftz plane.
+    pub cdi_trefftz: f64,
+    /// Lift from the Trefftz plane.
+    pub cl_trefftz: f64,
+    /// Profile drag (skin friction with form factor).
+    pub cd0: f64,
+    /// Total drag cdi + cd0.
+    pub cd: f64,
+    /// Pitching moment about the reference point, nose-up positive.
+    pub cm: f64,
+    /// Side force (zero for a symmetric configuration).
+    pub cy: f64,
+    /// Lift-to-drag ratio.
+    pub l_over_d: f64,
+    /// Unknowns (rings) of the lattice.
+    pub unknowns: usize,
+    /// "image" or "thesis".
+    pub method: &'static str,
+}
+
+impl CaseResult {
+    fn new(
+        alpha_deg: f64,
+        h_over_c: Option<f64>,
+        c: &Coefficients,
+        cd0: f64,
+        unknowns: usize,
+        method: Method,
+    ) -> CaseResult {
+        let cd = c.cdi + cd0;
+        CaseResult {
+            alpha_deg,
+            h_over_c,
+            cl: c.cl,
+            cdi: c.cdi,
+            cdi_trefftz: c.cdi_trefftz,
+            cl_trefftz: c.cl_trefftz,
+            cd0,
+            cd,
+            cm: c.cm,
+            cy: c.cy,
+            l_over_d: c.cl / cd,
+            unknowns,
+            method: match method {
+                Method::Image => "image",
+                Method::Thesis => "thesis",
+            },
+        }
+    }
+}

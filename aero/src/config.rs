@@ -1,0 +1,316 @@
+//! Configuration: the `[wing]` section of vehicle.toml and the plain-planform flags.
+//!
+//! `[wing]` (every length in metres, angles in degrees as the key says):
+//!
+//! ```toml
+//! [wing]
+//! naca = "6409"              # NACA 4-digit section
+//! span_m = 0.9               # projected tip-to-tip span
+//! root_chord_m = 0.8
+//! taper = 0.8                # tip chord / root chord
+//! sweep_le_deg = 0.0
+//! incidence_deg = 0.0        # about the root trailing edge
+//! endplate_he_over_c = 0.06  # endplate height below the tips / root chord (0: none)
+//! speed_mps = 12.0           # for the profile-drag Reynolds number
+//! moment_ref_x_m = 0.2       # moment reference, aft of the root leading edge
+//! moment_ref_z_m = 0.0
+//! grid = "12x24"             # chordwise x spanwise (whole span)
+//! spacing = "cosine"         # spanwise: cosine | uniform (chordwise is uniform)
+//! force_segments = "all"     # or "spanwise" (which bound segments carry force)
+//! panels = [ { span_fraction = 0.5, dihedral_deg = 0.0 },
+//!            { span_fraction = 0.5, dihedral_deg = 13.0 } ]
+//! [wing.tail]                # optional horizontal tail
+//! naca = "0012"
+//! span_m = 0.5
+//! root_chord_m = 0.1
+//! x_le_m = 1.0               # tail root LE aft of the wing root LE
+//! z_m = 0.1                  # and above it
+//! incidence_deg = 0.0
+//! ```
+
+use firmware_core::aero::friction;
+use firmware_core::aero::geometry::{GridSpec, MAX_PANELS, PanelSpec, Spacing, SurfaceSpec};
+use firmware_core::aero::loads::ForceSegments;
+use firmware_core::aero::naca::Naca4;
+use firmware_core::aero::vec3::Vec3;
+use firmware_core::units::deg_to_rad;
+use serde::Deserialize;
+
+use crate::{Aircraft, Error};
+
+/// Default core cut-off, fraction of the root chord.
+pub const CORE_OVER_C: f64 = 1e-6;
+
+/// One spanwise panel of `[wing]`.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PanelSection {
+    /// Share of the semispan.
+    pub span_fraction: f64,
+    /// Dihedral, degrees.
+    #[serde(default)]
+    pub dihedral_deg: f64,
+}
+
+/// `[wing.tail]`.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TailSection {
+    /// NACA 4-digit section.
+    #[serde(default = "default_tail_naca")]
+    pub naca: String,
+    /// Span, m.
+    pub span_m: f64,
+    /// Root chord, m.
+    pub root_chord_m: f64,
+    /// Taper.
+    #[serde(default = "one")]
+    pub taper: f64,
+    /// Root LE aft of the wing root LE, m.
+    pub x_le_m: f64,
+    /// Root LE above the wing root LE, m.
+    #[serde(default)]
+    pub z_m: f64,
+    /// Incidence, degrees.
+    #[serde(default)]
+    pub incidence_deg: f64,
+    /// Grid "NcxNs".
+    #[serde(default = "default_tail_grid")]
+    pub grid: String,
+}
+
+/// The `[wing]` section of vehicle.toml.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct WingSection {
+    /// NACA 4-digit section.
+    pub naca: String,
+    /// Projected span, m.
+    pub span_m: f64,
+    /// Root chord, m.
+    pub root_chord_m: f64,
+    /// Taper ratio.
+    #[serde(default = "one")]
+    pub taper: f64,
+    /// Leading-edge sweep, degrees.
+    #[serde(default)]
+    pub sweep_le_deg: f64,
+    /// Incidence, degrees.
+    #[serde(default)]
+    pub incidence_deg: f64,
+    /// Endplate height / root chord.
+    #[serde(default)]
+    pub endplate_he_over_c: f64,
+    /// Speed for the Reynolds number, m/s.
+    pub speed_mps: f64,
+    /// Moment reference aft of the root LE, m (default: quarter root chord).
+    pub moment_ref_x_m: Option<f64>,
+    /// Moment reference above the root LE, m.
+    #[serde(default)]
+    pub moment_ref_z_m: f64,
+    /// Grid "NcxNs".
+    #[serde(default = "default_grid")]
+    pub grid: String,
+    /// Spanwise spacing.
+    #[serde(default = "default_spacing")]
+    pub spacing: String,
+    /// "spanwise" or "all".
+    #[serde(default = "default_segments")]
+    pub force_segments: String,
+    /// Panels root to tip (default: one flat panel).
+    #[serde(default)]
+    pub panels: Vec<PanelSection>,
+    /// Optional tail.
+    pub tail: Option<TailSection>,
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn default_tail_naca() -> String {
+    "0012".into()
+}
+fn default_tail_grid() -> String {
+    "4x10".into()
+}
+fn default_grid() -> String {
+    "12x24".into()
+}
+fn default_spacing() -> String {
+    "cosine".into()
+}
+fn default_segments() -> String {
+    "all".into()
+}
+
+/// Parse "12x24" (chordwise x spanwise).
+pub fn parse_grid(s: &str) -> Result<(usize, usize), Error> {
+    let bad = || {
+        Error::Config(format!(
+            "grid '{s}': expected CHORDWISExSPANWISE, e.g. 12x24"
+        ))
+    };
+    let (a, b) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let a: usize = a.trim().parse().map_err(|_| bad())?;
+    let b: usize = b.trim().parse().map_err(|_| bad())?;
+    if a == 0 || b < 2 || b % 2 != 0 {
+        return Err(Error::Config(format!(
+            "grid '{s}': need >= 1 chordwise and an even spanwise count >= 2"
+        )));
+    }
+    Ok((a, b))
+}
+
+/// Parse a spacing name.
+pub fn parse_spacing(s: &str) -> Result<Spacing, Error> {
+    match s {
+        "cosine" => Ok(Spacing::Cosine),
+        "uniform" => Ok(Spacing::Uniform),
+        _ => Err(Error::Config(format!(
+            "spacing '{s}': expected cosine or uniform"
+        ))),
+    }
+}
+
+/// Parse a force-segment choice.
+pub fn parse_segments(s: &str) -> Result<ForceSegments, Error> {
+    match s {
+        "spanwise" => Ok(ForceSegments::Spanwise),
+        "all" => Ok(ForceSegments::All),
+        _ => Err(Error::Config(format!(
+            "force_segments '{s}': expected spanwise or all"
+        ))),
+    }
+}
+
+/// Parse a NACA designation.
+pub fn parse_naca(s: &str) -> Result<Naca4, Error> {
+    Naca4::parse(s.as_bytes())
+        .map_err(|_| Error::Config(format!("naca '{s}': expected four digits, e.g. 6409")))
+}
+
+/// Grid for a wing: endplate strips scale with their height (at least 2).
+pub fn grid_for(nc: usize, ns: usize, spacing: Spacing, spec: &SurfaceSpec) -> GridSpec {
+    let ep = if spec.endplate_height > 0.0 {
+        let frac = spec.endplate_height / (0.5 * spec.span);
+        ((ns as f64 * 0.5 * frac).ceil() as usize).max(2)
+    } else {
+        0
+    };
+    GridSpec {
+        chordwise: nc,
+        spanwise: ns,
+        endplate: ep,
+        chord_spacing: Spacing::Uniform,
+        span_spacing: spacing,
+    }
+}
+
+/// A plain planform (the `--aspect-ratio` flags): rectangular or tapered, flat, unswept.
+#[derive(Debug, Clone)]
+pub struct Planform {
+    /// Aspect ratio b²/S.
+    pub aspect_ratio: f64,
+    /// Root chord, m.
+    pub chord: f64,
+    /// Taper.
+    pub taper: f64,
+    /// NACA section.
+    pub naca: String,
+    /// Endplate height / chord.
+    pub endplate_he_over_c: f64,
+    /// Grid.
+    pub grid: (usize, usize),
+    /// Spanwise spacing.
+    pub spacing: Spacing,
+    /// Reynolds number for the profile drag.
+    pub reynolds: f64,
+    /// Force-carrying segments.
+    pub force_segments: ForceSegments,
+}
+
+impl Planform {
+    /// The aircraft (moment about the quarter root chord).
+    pub fn aircraft(&self) -> Result<Aircraft, Error> {
+        if !(self.aspect_ratio > 0.0 && self.chord > 0.0 && self.taper > 0.0) {
+            return Err(Error::Config(
+                "aspect ratio, chord and taper must be positive".into(),
+            ));
+        }
+        // AR = b² / (b c (1 + λ)/2) → b = AR c (1 + λ)/2.
+        let span = self.aspect_ratio * self.chord * (1.0 + self.taper) * 0.5;
+        let mut wing = SurfaceSpec::planar(span, self.chord, self.taper, parse_naca(&self.naca)?);
+        wing.endplate_height = self.endplate_he_over_c * self.chord;
+        let grid = grid_for(self.grid.0, self.grid.1, self.spacing, &wing);
+        Ok(Aircraft {
+            wing,
+            grid,
+            tail: None,
+            force_segments: self.force_segments,
+            moment_ref: Vec3::new(0.25 * self.chord, 0.0, 0.0),
+            reynolds: self.reynolds,
+            core_over_c: CORE_OVER_C,
+        })
+    }
+}
+
+impl WingSection {
+    /// The aircraft described by this section; `grid` overrides the section's grid.
+    pub fn aircraft(&self, grid: Option<(usize, usize)>) -> Result<Aircraft, Error> {
+        let mut wing = SurfaceSpec::planar(
+            self.span_m,
+            self.root_chord_m,
+            self.taper,
+            parse_naca(&self.naca)?,
+        );
+        wing.sweep_le = deg_to_rad(self.sweep_le_deg);
+        wing.incidence = deg_to_rad(self.incidence_deg);
+        wing.endplate_height = self.endplate_he_over_c * self.root_chord_m;
+        if self.panels.len() > MAX_PANELS {
+            return Err(Error::Config(format!(
+                "[wing] panels: at most {MAX_PANELS}"
+            )));
+        }
+        if !self.panels.is_empty() {
+            wing.n_panels = self.panels.len();
+            for (dst, p) in wing.panels.iter_mut().zip(&self.panels) {
+                *dst = PanelSpec {
+                    span_fraction: p.span_fraction,
+                    dihedral: deg_to_rad(p.dihedral_deg),
+                };
+            }
+        }
+        let (nc, ns) = match grid {
+            Some(g) => g,
+            None => parse_grid(&self.grid)?,
+        };
+        let g = grid_for(nc, ns, parse_spacing(&self.spacing)?, &wing);
+        let tail = match &self.tail {
+            None => None,
+            Some(t) => {
+                let mut ts =
+                    SurfaceSpec::planar(t.span_m, t.root_chord_m, t.taper, parse_naca(&t.naca)?);
+                ts.root_le = Vec3::new(t.x_le_m, 0.0, t.z_m);
+                ts.incidence = deg_to_rad(t.incidence_deg);
+                let (tc, tn) = parse_grid(&t.grid)?;
+                Some((ts, grid_for(tc, tn, Spacing::Cosine, &ts)))
+            }
+        };
+        if !(self.speed_mps.is_finite() && self.speed_mps > 0.0) {
+            return Err(Error::Config("[wing] speed_mps must be positive".into()));
+        }
+        Ok(Aircraft {
+            wing,
+            grid: g,
+            tail,
+            force_segments: parse_segments(&self.force_segments)?,
+            moment_ref: Vec3::new(
+                self.moment_ref_x_m.unwrap_or(0.25 * self.root_chord_m),
+                0.0,
+                self.moment_ref_z_m,
+            ),
+            reynolds: friction::reynolds(self.speed_mps, wing.mac(), friction::NU_AIR_15C),
+            core_over_c: CORE_OVER_C,
+        })
+    }
+}

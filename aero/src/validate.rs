@@ -1,0 +1,354 @@
+//! Validation against the experiments shipped in `testdata/thesis/` (equations.md §3).
+//!
+//! * Jung et al. (2008), NACA 6409 rectangular wings, AR 1, 1.5, 2, h/c 0.1 and 0.3, without and
+//!   with endplates he/c = 0.05: `vlm_validation_rectangular_wing.csv` (thesis Tables 6.1–6.24,
+//!   120 rows: 60 C_L and 60 C_D; the thesis's VLM in column `vlm`). Note thesis Table 6.22
+//!   repeats Table 6.19, so the AR 1, h/c 0.3, endplate C_D "experiment" is the h/c 0.1 data.
+//! * UTM low-speed tunnel, the model wing (AR 1.25, taper 0.8, 50/50 rectangular-dihedral 13°,
+//!   NACA 6409, endplates he/c 0.06): `vlm_vs_lst_utm_ar125_endplate006.csv` (Tables 6.31–6.36,
+//!   blockage-corrected experiment) and `lst_utm_wind_tunnel_cd_ar125_endplate.csv`.
+//!
+//! Error measure: relative RMS, sqrt(mean(((model − experiment)/experiment)²)), per case and
+//! over all points of a coefficient; the same measure of the thesis's VLM column beside it.
+//!
+//! ASSUMPTION (not in the shipped references): the tests' Reynolds numbers. Both are taken as
+//! 2.5 × 10⁵ on the chord (a 0.15–0.3 m chord at 15–25 m/s); profile drag is the only thing that
+//! depends on it (C_D0 changes by ∓6 % for Re × 2 or ÷ 2).
+
+use std::path::Path;
+
+use firmware_core::aero::geometry::{PanelSpec, Spacing};
+use firmware_core::aero::loads::ForceSegments;
+use firmware_core::units::deg_to_rad;
+
+use crate::config::{Planform, grid_for, parse_naca};
+use crate::{Aircraft, Error, Method};
+
+/// Assumed Reynolds number of both experiments (see the module docs).
+pub const RE_ASSUMED: f64 = 2.5e5;
+
+/// One compared point.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Point {
+    /// "jung2008" or "utm_lst".
+    pub source: &'static str,
+    /// Thesis table ("6.1" ...).
+    pub table: String,
+    /// "CL" or "CD".
+    pub coefficient: String,
+    /// Aspect ratio.
+    pub aspect_ratio: f64,
+    /// h/c at the trailing edge.
+    pub h_over_c: f64,
+    /// Endplate he/c.
+    pub endplate_he_over_c: f64,
+    /// Angle, degrees.
+    pub alpha_deg: f64,
+    /// Measured value.
+    pub experiment: f64,
+    /// This model.
+    pub model: f64,
+    /// The thesis's VLM (when the table has it).
+    pub thesis_vlm: Option<f64>,
+}
+
+/// Relative RMS error of pairs (model, experiment).
+pub fn rel_rms(pairs: impl Iterator<Item = (f64, f64)>) -> f64 {
+    let (mut s, mut n) = (0.0, 0usize);
+    for (m, e) in pairs {
+        s += ((m - e) / e).powi(2);
+        n += 1;
+    }
+    if n == 0 {
+        f64::NAN
+    } else {
+        (s / n as f64).sqrt()
+    }
+}
+
+struct Table {
+    header: Vec<String>,
+    rows: Vec<(usize, Vec<String>)>,
+    path: String,
+}
+
+impl Table {
+    fn read(path: &Path) -> Result<Table, Error> {
+        let p = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: p.clone(),
+            source,
+        })?;
+        let mut lines = text.lines().enumerate();
+        let header = lines
+            .next()
+            .map(|(_, h)| h.split(',').map(|s| s.trim().to_owned()).collect())
+            .unwrap_or_default();
+        let rows = lines
+            .filter(|(_, l)| !l.trim().is_empty())
+            .map(|(i, l)| (i + 1, l.split(',').map(|s| s.trim().to_owned()).collect()))
+            .collect();
+        Ok(Table {
+            header,
+            rows,
+            path: p,
+        })
+    }
+
+    fn col(&self, name: &str) -> Result<usize, Error> {
+        self.header
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| Error::Csv {
+                path: self.path.clone(),
+                line: 1,
+                message: format!("expected a column '{name}'"),
+            })
+    }
+
+    fn num(&self, line: usize, row: &[String], c: usize) -> Result<Option<f64>, Error> {
+        match row.get(c).map(String::as_str) {
+            None | Some("") => Ok(None),
+            Some(s) => s.parse().map(Some).map_err(|_| Error::Csv {
+                path: self.path.clone(),
+                line: line + 1,
+                message: format!("column {}: expected a number, got '{s}'", c + 1),
+            }),
+        }
+    }
+
+    fn req(&self, line: usize, row: &[String], c: usize) -> Result<f64, Error> {
+        self.num(line, row, c)?.ok_or_else(|| Error::Csv {
+            path: self.path.clone(),
+            line: line + 1,
+            message: format!("column {}: value missing", c + 1),
+        })
+    }
+}
+
+/// Jung et al. rectangular wing (NACA 6409, chord 1, the given AR and endplate).
+pub fn jung_wing(
+    ar: f64,
+    he_over_c: f64,
+    grid: (usize, usize),
+    segs: ForceSegments,
+) -> Result<Aircraft, Error> {
+    Planform {
+        aspect_ratio: ar,
+        chord: 1.0,
+        taper: 1.0,
+        naca: "6409".into(),
+        endplate_he_over_c: he_over_c,
+        grid,
+        spacing: Spacing::Cosine,
+        reynolds: RE_ASSUMED,
+        force_segments: segs,
+    }
+    .aircraft()
+}
+
+/// The UTM tunnel model wing of equations.md §3 (chord 1; only ratios matter).
+pub fn utm_wing(grid: (usize, usize), segs: ForceSegments) -> Result<Aircraft, Error> {
+    let mut ac = Planform {
+        aspect_ratio: 1.25,
+        chord: 1.0,
+        taper: 0.8,
+        naca: "6409".into(),
+        endplate_he_over_c: 0.06,
+        grid,
+        spacing: Spacing::Cosine,
+        reynolds: RE_ASSUMED,
+        force_segments: segs,
+    }
+    .aircraft()?;
+    ac.wing.section = parse_naca("6409")?;
+    ac.wing.n_panels = 2;
+    ac.wing.panels[0] = PanelSpec {
+        span_fraction: 0.5,
+        dihedral: 0.0,
+    };
+    ac.wing.panels[1] = PanelSpec {
+        span_fraction: 0.5,
+        dihedral: deg_to_rad(13.0),
+    };
+    ac.grid = grid_for(grid.0, grid.1, Spacing::Cosine, &ac.wing);
+    Ok(ac)
+}
+
+/// Run every comparison. `dir` is `testdata/thesis`; `method` image or thesis.
+pub fn run(
+    dir: &Path,
+    grid: (usize, usize),
+    segs: ForceSegments,
+    method: Method,
+) -> Result<Vec<Point>, Error> {
+    let mut out = Vec::new();
+    // Jung et al.
+    let t = Table::read(&dir.join("vlm_validation_rectangular_wing.csv"))?;
+    let c = [
+        t.col("table")?,
+        t.col("coefficient")?,
+        t.col("aspect_ratio")?,
+        t.col("h_over_c")?,
+        t.col("endplate_he_over_c")?,
+        t.col("alpha_deg")?,
+        t.col("vlm")?,
+        t.col("experiment_jung2008")?,
+    ];
+    let mut cache: Vec<((u64, u64, u64), Vec<crate::CaseResult>)> = Vec::new();
+    for (line, row) in &t.rows {
+        let (ar, h, he, a) = (
+            t.req(*line, row, c[2])?,
+            t.req(*line, row, c[3])?,
+            t.req(*line, row, c[4])?,
+            t.req(*line, row, c[5])?,
+        );
+        let key = (ar.to_bits(), h.to_bits(), he.to_bits());
+        if !cache.iter().any(|(k, _)| *k == key) {
+            let ac = jung_wing(ar, he, grid, segs)?;
+            let (r, _) = ac.sweep(&[0.0, 2.0, 4.0, 6.0, 8.0], &[Some(h)], method)?;
+            cache.push((key, r));
+        }
+        let res = &cache.iter().find(|(k, _)| *k == key).map(|(_, r)| r);
+        let r = res
+            .and_then(|r| r.iter().find(|r| r.alpha_deg == a))
+            .ok_or_else(|| Error::Csv {
+                path: t.path.clone(),
+                line: line + 1,
+                message: format!("alpha {a} is not one of 0, 2, 4, 6, 8"),
+            })?;
+        let coef = row.get(c[1]).cloned().unwrap_or_default();
+        let model = match coef.as_str() {
+            "CL" => r.cl,
+            "CD" => r.cd,
+            other => {
+                return Err(Error::Csv {
+                    path: t.path.clone(),
+                    line: line + 1,
+                    message: format!("coefficient '{other}': expected CL or CD"),
+                });
+            }
+        };
+        out.push(Point {
+            source: "jung2008",
+            table: row.get(c[0]).cloned().unwrap_or_default(),
+            coefficient: coef,
+            aspect_ratio: ar,
+            h_over_c: h,
+            endplate_he_over_c: he,
+            alpha_deg: a,
+            experiment: t.req(*line, row, c[7])?,
+            model,
+            thesis_vlm: t.num(*line, row, c[6])?,
+        });
+    }
+    // UTM tunnel, model wing.
+    let ac = utm_wing(grid, segs)?;
+    let t = Table::read(&dir.join("vlm_vs_lst_utm_ar125_endplate006.csv"))?;
+    let c = [
+        t.col("table")?,
+        t.col("coefficient")?,
+        t.col("h_over_c")?,
+        t.col("alpha_deg")?,
+        t.col("vlm")?,
+        t.col("experiment_blockage_corrected")?,
+    ];
+    let mut utm: Vec<(u64, Vec<crate::CaseResult>)> = Vec::new();
+    let alphas = [0.0, 2.0, 4.0, 6.0, 8.0, 10.0];
+    let mut lookup = |h: f64, a: f64| -> Result<Option<crate::CaseResult>, Error> {
+        if !utm.iter().any(|(k, _)| *k == h.to_bits()) {
+            let (r, _) = ac.sweep(&alphas, &[Some(h)], method)?;
+            utm.push((h.to_bits(), r));
+        }
+        Ok(utm
+            .iter()
+            .find(|(k, _)| *k == h.to_bits())
+            .and_then(|(_, r)| r.iter().find(|r| r.alpha_deg == a).copied()))
+    };
+    for (line, row) in &t.rows {
+        let (h, a) = (t.req(*line, row, c[2])?, t.req(*line, row, c[3])?);
+        let r = lookup(h, a)?.ok_or_else(|| Error::Csv {
+            path: t.path.clone(),
+            line: line + 1,
+            message: format!("alpha {a} is not one of 0..10 step 2"),
+        })?;
+        let coef = row.get(c[1]).cloned().unwrap_or_default();
+        out.push(Point {
+            source: "utm_lst",
+            table: row.get(c[0]).cloned().unwrap_or_default(),
+            model: if coef == "CL" { r.cl } else { r.cd },
+            coefficient: coef,
+            aspect_ratio: 1.25,
+            h_over_c: h,
+            endplate_he_over_c: 0.06,
+            alpha_deg: a,
+            experiment: t.req(*line, row, c[5])?,
+            thesis_vlm: t.num(*line, row, c[4])?,
+        });
+    }
+    let t = Table::read(&dir.join("lst_utm_wind_tunnel_cd_ar125_endplate.csv"))?;
+    let hc = t.col("h_over_c")?;
+    for (line, row) in &t.rows {
+        let h = t.req(*line, row, hc)?;
+        for a in alphas {
+            let col = t.col(&format!("alpha{a}"))?;
+            let r = lookup(h, a)?.ok_or_else(|| Error::Config("internal: alpha".into()))?;
+            out.push(Point {
+                source: "utm_lst",
+                table: "lst_cd".into(),
+                coefficient: "CD".into(),
+                aspect_ratio: 1.25,
+                h_over_c: h,
+                endplate_he_over_c: 0.06,
+                alpha_deg: a,
+                experiment: t.req(*line, row, col)?,
+                model: r.cd,
+                thesis_vlm: None,
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// Summary line: (label, n, model rel. RMS, thesis VLM rel. RMS).
+pub fn summary(points: &[Point]) -> Vec<(String, usize, f64, f64)> {
+    let mut groups: Vec<(String, Box<dyn Fn(&Point) -> bool>)> = Vec::new();
+    for coef in ["CL", "CD"] {
+        for (label, ep) in [("no endplate", false), ("endplate", true)] {
+            groups.push((
+                format!("jung2008 {coef} {label}"),
+                Box::new(move |p: &Point| {
+                    p.source == "jung2008"
+                        && p.coefficient == coef
+                        && (p.endplate_he_over_c > 0.0) == ep
+                }),
+            ));
+        }
+        groups.push((
+            format!("jung2008 {coef} all"),
+            Box::new(move |p: &Point| p.source == "jung2008" && p.coefficient == coef),
+        ));
+        groups.push((
+            format!("utm_lst {coef} (tables 6.31-6.36)"),
+            Box::new(move |p: &Point| {
+                p.source == "utm_lst" && p.coefficient == coef && p.table != "lst_cd"
+            }),
+        ));
+    }
+    groups.push((
+        "utm_lst CD (lst table)".into(),
+        Box::new(|p: &Point| p.table == "lst_cd"),
+    ));
+    groups
+        .into_iter()
+        .map(|(label, f)| {
+            let sel: Vec<&Point> = points.iter().filter(|p| f(p)).collect();
+            let m = rel_rms(sel.iter().map(|p| (p.model, p.experiment)));
+            let th = rel_rms(
+                sel.iter()
+                    .filter_map(|p| p.thesis_vlm.map(|v| (v, p.experiment))),
+            );
+            (label, sel.len(), m, th)
+        })
+        .collect()
+}
