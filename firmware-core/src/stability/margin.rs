@@ -167,6 +167,8 @@ pub fn takeoff_criteria(m: &StaticMargin, x_hp: f64) -> TakeoffCriteria {
     }
 }
 
+impl core::error::Error for MarginError {}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -464,6 +464,10 @@ fn parse_list(text: &str) -> Result<Poly, ParseError> {
     })
 }
 
+impl core::error::Error for PolyError {}
+
+impl core::error::Error for ParseError {}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -313,6 +313,8 @@ fn before(a: Complex, b: Complex) -> bool {
     a.re < b.re || (a.re == b.re && a.im > b.im)
 }
 
+impl core::error::Error for RootError {}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -359,6 +359,8 @@ impl Routh {
     }
 }
 
+impl core::error::Error for RouthError {}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,10 +1,164 @@
-//! `wigbench stability` (not implemented yet).
+//! `wigbench stability`: Routh–Hurwitz, modes and flying-qualities Levels, static margin,
+//! linear longitudinal model. Flags only; the reports live in `wigbench::stability`.
+
+use anyhow::Context as _;
+use clap::{Subcommand, ValueEnum};
+use firmware_core::stability::{Category, Derivatives, Mode};
+use wigbench::stability::{margin, modes, parse_poly, routh};
 
 /// Flags of `wigbench stability`.
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    #[command(subcommand)]
+    command: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Routh table of a characteristic polynomial, special cases, roots, verdict.
+    Routh {
+        /// Polynomial in s (`"s^3 + 9.063 s^2 + 2.399 s + 7.599"`) or a coefficient list
+        /// in descending powers (`"1, 9.063, 2.399, 7.599"`).
+        #[arg(allow_hyphen_values = true)]
+        polynomial: String,
+        /// Print JSON instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Oscillatory modes of a transfer function and their MIL-F-8785C Level.
+    Modes {
+        /// Numerator polynomial (optional; gives zeros and DC gain).
+        #[arg(long, allow_hyphen_values = true)]
+        num: Option<String>,
+        /// Denominator (characteristic) polynomial.
+        #[arg(long, allow_hyphen_values = true)]
+        den: String,
+        /// Which mode the pairs are assessed as.
+        #[arg(long, value_enum)]
+        mode: ModeArg,
+        /// Flight-phase category (take-off and landing are C).
+        #[arg(long, value_enum, default_value = "C")]
+        category: CatArg,
+        /// Load factor per angle of attack n/α = q̄·S·C_Lα/W, g/rad (enables the CAP check
+        /// for the short period).
+        #[arg(long)]
+        n_alpha: Option<f64>,
+        /// Print JSON (one object per oscillatory pair) instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Static stability margin X_h − X_α and the D = C_Lh·C_mα − C_Lα·C_mh > 0 test.
+    Ssm {
+        /// ∂C_L/∂α (any angle unit, the same as --cma).
+        #[arg(long, allow_negative_numbers = true)]
+        cla: f64,
+        /// ∂C_m/∂α about the CG, nose-up positive.
+        #[arg(long, allow_negative_numbers = true)]
+        cma: f64,
+        /// ∂C_L/∂(h/c).
+        #[arg(long, allow_negative_numbers = true)]
+        clh: f64,
+        /// ∂C_m/∂(h/c).
+        #[arg(long, allow_negative_numbers = true)]
+        cmh: f64,
+        /// CG position aft of the leading edge, chords (also prints centres from the LE).
+        #[arg(long, allow_negative_numbers = true)]
+        cg_x_over_c: Option<f64>,
+        /// Hydrodynamic centre in pitch, chords forward of the CG (take-off criteria).
+        #[arg(long, allow_negative_numbers = true)]
+        x_hp: Option<f64>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ModeArg {
+    ShortPeriod,
+    Phugoid,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum CatArg {
+    #[value(name = "A", alias = "a")]
+    A,
+    #[value(name = "B", alias = "b")]
+    B,
+    #[value(name = "C", alias = "c")]
+    C,
+}
+
+fn print_json<T: serde::Serialize>(v: &T) -> anyhow::Result<()> {
+    println!(
+        "{}",
+        serde_json::to_string_pretty(v).context("serialising the report")?
+    );
+    Ok(())
+}
 
 /// Run `wigbench stability`.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("wigbench stability is not implemented yet")
+pub fn run(args: Args) -> anyhow::Result<()> {
+    match args.command {
+        Cmd::Routh { polynomial, json } => {
+            let p = parse_poly("polynomial", &polynomial)?;
+            let r = routh::routh_report(&p)?;
+            if json {
+                print_json(&r)
+            } else {
+                print!("{}", routh::format_routh(&r));
+                Ok(())
+            }
+        }
+        Cmd::Modes {
+            num,
+            den,
+            mode,
+            category,
+            n_alpha,
+            json,
+        } => {
+            let den = parse_poly("--den", &den)?;
+            let num = num.map(|n| parse_poly("--num", &n)).transpose()?;
+            let mode = match mode {
+                ModeArg::ShortPeriod => Mode::ShortPeriod,
+                ModeArg::Phugoid => Mode::Phugoid,
+            };
+            let cat = match category {
+                CatArg::A => Category::A,
+                CatArg::B => Category::B,
+                CatArg::C => Category::C,
+            };
+            let r = modes::modes_report(num.as_ref(), &den, mode, cat, n_alpha)?;
+            if json {
+                print_json(&r.pairs)
+            } else {
+                print!("{}", modes::format_modes(&r));
+                Ok(())
+            }
+        }
+        Cmd::Ssm {
+            cla,
+            cma,
+            clh,
+            cmh,
+            cg_x_over_c,
+            x_hp,
+            json,
+        } => {
+            let d = Derivatives {
+                cl_alpha: cla,
+                cm_alpha: cma,
+                cl_h: clh,
+                cm_h: cmh,
+            };
+            let r = margin::margin_report(&d, cg_x_over_c, x_hp)?;
+            if json {
+                print_json(&r)
+            } else {
+                print!("{}", margin::format_margin(&r));
+                Ok(())
+            }
+        }
+    }
 }

@@ -1,1 +1,0 @@
-//! stability (work in progress).
