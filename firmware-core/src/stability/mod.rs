@@ -7,6 +7,8 @@
 //!   cross-checked against the roots.
 //! * [`modes`]: ω_n, ζ, period, time to half/double per complex pair; MIL-F-8785C Levels.
 //! * [`margin`]: X_α, X_h, SSM, the D > 0 test and the take-off criteria.
+//! * [`matrix`]: small state matrices, characteristic polynomial, eigenvalues, RK4.
+//! * [`model`]: the linear surge/heave/pitch/height model from aero and hydro derivatives.
 //!
 //! Sources: `docs/reference/equations.md` §4 (thesis §4.2–4.3, Tables 6.41–6.51); textbook
 //! cases from N. S. Nise, *Control Systems Engineering*, §6.3 (Examples 6.2 and 6.4).
@@ -14,6 +16,8 @@
 
 pub mod complex;
 pub mod margin;
+pub mod matrix;
+pub mod model;
 pub mod modes;
 pub mod poly;
 pub mod roots;
@@ -22,6 +26,8 @@ pub mod tf;
 
 pub use complex::Complex;
 pub use margin::{Derivatives, MarginError, StaticMargin, TakeoffCriteria};
+pub use matrix::{MatrixError, StateMatrix};
+pub use model::{AeroCoefficients, Dimensional, HydroInputs, ModelError, ModelInputs};
 pub use modes::{Assessment, Category, Level, Mode, Pair};
 pub use poly::{MAX_DEGREE, ParseError, ParseErrorKind, Poly, PolyError};
 pub use roots::{Half, RootError, Roots, roots};
