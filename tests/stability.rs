@@ -337,3 +337,157 @@ fn bad_input_exits_2_with_the_offset() {
     assert_eq!(code, 2);
     assert!(err.contains("C_Lα is zero"), "{err}");
 }
+
+/// A vehicle whose model decouples into a damped pitch and a damped heave oscillator:
+/// no air forces (ρ_air = 0), no hull lift slope, centre of flotation and hydrodynamic
+/// centre at the CG. Then θ̈ = (M_q θ̇ + M_θ θ)/I with M_θ = −ρ_w g ∇ GM_L, and
+/// ḧ = (Z_w ḣ − Z_h h)/m with Z_h = ρ_w g A_wp, Z_w = −ρ_w V S_w C_Dw.
+const DECOUPLED: &str = r#"
+mass_kg = 5.4
+[stability]
+iyy_kgm2 = 0.43
+wing_area_m2 = 0.47
+chord_m = 0.613
+rho_air_kgpm3 = 0.0
+[stability.aero]
+cl = 0.0
+cd = 0.0
+[stability.aero.table]
+h_over_c = [0.06, 0.3]
+cl_alpha_per_deg = [0.0399, 0.0273]
+cm_alpha_per_deg = [-0.012, -0.0082]
+cl_h = [-4.4708, -0.803]
+cm_h = [1.3412, 0.2409]
+[stability.hydro]
+rho_water_kgpm3 = 998.207
+wetted_area_m2 = 0.3637
+cl_w_per_rad = 0.0
+cd_w = 0.01
+m_q_nms = -2.0
+hcp_forward_of_cg_m = 0.0
+waterplane_area_m2 = 0.1423
+lcf_forward_of_cg_m = 0.0
+displacement_m3 = 0.0054097
+gml_m = 1.988
+"#;
+
+fn damped(z: f64, w: f64, t: f64) -> f64 {
+    let wd = w * (1.0 - z * z).sqrt();
+    (-z * w * t).exp() * ((wd * t).cos() + z * w / wd * (wd * t).sin())
+}
+
+#[test]
+fn model_responses_match_analytic_second_order_solutions() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("decoupled.toml");
+    std::fs::write(&path, DECOUPLED).unwrap();
+    let r = json(&[
+        "stability",
+        "model",
+        "--vehicle",
+        path.to_str().unwrap(),
+        "--speed",
+        "3",
+        "--h-over-c",
+        "0.1",
+        "--theta0-deg",
+        "2",
+        "--h0-m",
+        "0.02",
+        "--t-end-s",
+        "4",
+        "--dt-s",
+        "0.001",
+        "--sample-s",
+        "0.01",
+        "--json",
+    ]);
+    let g = 9.80665f64;
+    let (m, i, rho) = (5.4f64, 0.43f64, 998.207f64);
+    let kp = rho * g * 0.0054097 * 1.988; // −M_θ
+    let (wp, zp) = ((kp / i).sqrt(), 2.0 / i / (2.0 * (kp / i).sqrt()));
+    let kh = rho * g * 0.1423; // Z_h
+    let cw = rho * 3.0 * 0.3637 * 0.01; // −Z_w
+    let (wh, zh) = ((kh / m).sqrt(), cw / m / (2.0 * (kh / m).sqrt()));
+    let th0 = 2f64.to_radians();
+    let resp = r["responses"].as_array().unwrap();
+    assert_eq!(resp[0]["disturbance"], "pitch");
+    assert_eq!(resp[1]["disturbance"], "heave");
+    let mut worst = (0.0f64, 0.0f64);
+    for s in resp[0]["samples"].as_array().unwrap() {
+        let t = s["t_s"].as_f64().unwrap();
+        let th = s["theta_rad"].as_f64().unwrap();
+        worst.0 = worst.0.max((th - th0 * damped(zp, wp, t)).abs());
+    }
+    for s in resp[1]["samples"].as_array().unwrap() {
+        let t = s["t_s"].as_f64().unwrap();
+        let h = s["h_m"].as_f64().unwrap();
+        worst.1 = worst.1.max((h - 0.02 * damped(zh, wh, t)).abs());
+        assert_eq!(s["theta_rad"], 0.0);
+    }
+    assert_eq!(resp[0]["samples"].as_array().unwrap().len(), 401);
+    // RK4 at 1 ms against the closed form: measured 4.4e-11 rad and 6.5e-11 m.
+    assert!(worst.0 < 1e-9 && worst.1 < 1e-9, "{worst:?}");
+    // The modes report the same two oscillators.
+    let mut w: Vec<f64> = r["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["omega_n"].as_f64().unwrap())
+        .collect();
+    w.sort_by(f64::total_cmp);
+    assert_eq!(w.len(), 2);
+    assert!(
+        (w[0] - wp).abs() < 1e-9 && (w[1] - wh).abs() < 1e-9,
+        "{w:?} vs {wp} {wh}"
+    );
+    assert_eq!(
+        r["characteristic_coefficients"].as_array().unwrap().len(),
+        6
+    );
+}
+
+#[test]
+fn model_on_the_thesis_vehicle_runs_and_rejects_extrapolation() {
+    let v = repo("logs/thesis-model/vehicle.toml");
+    let v = v.to_str().unwrap();
+    let r = json(&[
+        "stability",
+        "model",
+        "--vehicle",
+        v,
+        "--speed",
+        "6",
+        "--h-over-c",
+        "0.1",
+        "--json",
+    ]);
+    // Quintic in surge/heave/pitch/height; five eigenvalues; Routh and roots agree.
+    assert_eq!(
+        r["characteristic_coefficients"].as_array().unwrap().len(),
+        6
+    );
+    assert_eq!(r["eigenvalues"].as_array().unwrap().len(), 5);
+    let rhp = r["eigenvalues"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|z| z[0].as_f64().unwrap() > 0.0)
+        .count();
+    assert_eq!(r["rhp_roots"].as_u64(), Some(rhp as u64));
+    let (code, _, err) = run(&[
+        "stability",
+        "model",
+        "--vehicle",
+        v,
+        "--speed",
+        "6",
+        "--h-over-c",
+        "0.5",
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("section [stability]") && err.contains("outside"),
+        "{err}"
+    );
+}

@@ -25,7 +25,10 @@
 //!   `X_h = −q̄S·C_Dh/c`, `Z_h = −q̄S·C_Lh/c`, `M_h = q̄S·C_mh` (C_u derivatives and the
 //!   thrust variation with speed are taken as zero);
 //! * hydrodynamic damping in the thesis's Appendix C form: `X_u^h = −ρ_w V S_w C_Dw`,
-//!   `Z_w^h = −ρ_w V S_w (C_Lw' + C_Dw)`, plus a pitch damping `M_q^h` input;
+//!   `Z_w^h = −ρ_w V S_w (C_Lw' + C_Dw)`, acting at the hydrodynamic centre `x_hp` (m forward
+//!   of the CG; the thesis's HCP), so the local heave velocity is `w − x_hp·q` and
+//!   `Z_q^h = −x_hp·Z_w^h`, `M_w^h = −x_hp·Z_w^h`, `M_q^h = x_hp²·Z_w^h` (plus an extra
+//!   pitch damping input); this lever-arm step is ours, not the thesis's;
 //! * hydrostatic stiffness of the hull at rest: `Z_h^h = ρ_w g A_wp`,
 //!   `Z_θ^h = ρ_w g A_wp x_F`, `M_h^h = −ρ_w g A_wp x_F`, `M_θ^h = −ρ_w g ∇ GM_L`, with `x_F`
 //!   the centre of flotation forward of the CG; scaled by `hull_load_fraction` (the share of
@@ -195,8 +198,10 @@ pub struct HydroInputs {
     pub cl_w_per_rad: f64,
     /// Hydrodynamic drag coefficient C_Dw (on S_w).
     pub cd_w: f64,
-    /// Pitch damping of the hull M_q^h, N·m·s/rad.
+    /// Extra pitch damping of the hull, N·m·s/rad (added to `M_q`).
     pub m_q: f64,
+    /// Hydrodynamic centre (where the hull's heave-damping force acts), m forward of the CG.
+    pub hcp_forward_of_cg_m: f64,
     /// Waterplane area A_wp, m².
     pub waterplane_area_m2: f64,
     /// Centre of flotation forward of the CG, m.
@@ -248,6 +253,8 @@ impl ModelInputs {
         let g = self.g_mps2;
         let k = w.hull_load_fraction;
         let stiff = rw * g * w.waterplane_area_m2 * k;
+        let zw_h = -rw * v * w.wetted_area_m2 * (w.cl_w_per_rad + w.cd_w);
+        let xh = w.hcp_forward_of_cg_m;
         Dimensional {
             mass_kg: self.mass_kg,
             iyy_kgm2: self.iyy_kgm2,
@@ -258,16 +265,15 @@ impl ModelInputs {
             x_theta: -self.mass_kg * g,
             x_h: -qbar * s * a.cd_h / c,
             z_u: -rho * v * s * a.cl,
-            z_w: -0.5 * rho * v * s * (a.cl_alpha + a.cd)
-                - rw * v * w.wetted_area_m2 * (w.cl_w_per_rad + w.cd_w),
+            z_w: -0.5 * rho * v * s * (a.cl_alpha + a.cd) + zw_h,
             z_wdot: -0.25 * rho * s * c * a.cl_alphadot,
-            z_q: -0.25 * rho * v * s * c * a.cl_q,
+            z_q: -0.25 * rho * v * s * c * a.cl_q - xh * zw_h,
             z_theta: stiff * w.lcf_forward_of_cg_m,
             z_h: -qbar * s * a.cl_h / c + stiff,
             m_u: 0.0,
-            m_w: 0.5 * rho * v * s * c * a.cm_alpha,
+            m_w: 0.5 * rho * v * s * c * a.cm_alpha - xh * zw_h,
             m_wdot: 0.25 * rho * s * c * c * a.cm_alphadot,
-            m_q: 0.25 * rho * v * s * c * c * a.cm_q + w.m_q,
+            m_q: 0.25 * rho * v * s * c * c * a.cm_q + xh * xh * zw_h + w.m_q,
             m_theta: -rw * g * w.displacement_m3 * w.gml_m * k,
             m_h: qbar * s * a.cm_h - stiff * w.lcf_forward_of_cg_m,
         }

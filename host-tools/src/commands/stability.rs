@@ -1,10 +1,13 @@
 //! `wigbench stability`: Routh–Hurwitz, modes and flying-qualities Levels, static margin,
 //! linear longitudinal model. Flags only; the reports live in `wigbench::stability`.
 
+use std::path::PathBuf;
+
 use anyhow::Context as _;
 use clap::{Subcommand, ValueEnum};
 use firmware_core::stability::{Category, Derivatives, Mode};
-use wigbench::stability::{margin, modes, parse_poly, routh};
+use wigbench::stability::{margin, model, modes, parse_poly, routh};
+use wigbench::vehicle::Vehicle;
 
 /// Flags of `wigbench stability`.
 #[derive(clap::Args)]
@@ -67,6 +70,37 @@ enum Cmd {
         /// Hydrodynamic centre in pitch, chords forward of the CG (take-off criteria).
         #[arg(long, allow_negative_numbers = true)]
         x_hp: Option<f64>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Linear surge/heave/pitch/height model from the vehicle's `[stability]` section:
+    /// state matrix, eigenvalues, modes, RK4 responses to pitch and heave disturbances.
+    Model {
+        /// Vehicle description (TOML) with `mass_kg` and `[stability]`.
+        #[arg(long)]
+        vehicle: PathBuf,
+        /// Speed, m/s.
+        #[arg(long)]
+        speed: f64,
+        /// Height over chord (inside the `[stability.aero.table]` range).
+        #[arg(long)]
+        h_over_c: f64,
+        /// Initial pitch disturbance, degrees.
+        #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+        theta0_deg: f64,
+        /// Initial height disturbance, m.
+        #[arg(long, default_value_t = 0.01, allow_negative_numbers = true)]
+        h0_m: f64,
+        /// Duration of the responses, s.
+        #[arg(long, default_value_t = 10.0)]
+        t_end_s: f64,
+        /// RK4 step, s.
+        #[arg(long, default_value_t = 0.001)]
+        dt_s: f64,
+        /// Output interval, s.
+        #[arg(long, default_value_t = 0.05)]
+        sample_s: f64,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -157,6 +191,35 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 print_json(&r)
             } else {
                 print!("{}", margin::format_margin(&r));
+                Ok(())
+            }
+        }
+        Cmd::Model {
+            vehicle,
+            speed,
+            h_over_c,
+            theta0_deg,
+            h0_m,
+            t_end_s,
+            dt_s,
+            sample_s,
+            json,
+        } => {
+            let v = Vehicle::load(&vehicle)?;
+            let sec = model::section(&v)?;
+            let (inputs, row) = model::model_inputs(&v, &sec, speed, h_over_c)?;
+            let settings = model::ResponseSettings {
+                theta0_rad: firmware_core::units::deg_to_rad(theta0_deg),
+                h0_m,
+                t_end_s,
+                dt_s,
+                sample_s,
+            };
+            let r = model::model_report(&inputs, row, h_over_c, &settings)?;
+            if json {
+                print_json(&r)
+            } else {
+                print!("{}", model::format_model(&r));
                 Ok(())
             }
         }

@@ -9,6 +9,7 @@
 use firmware_core::stability::{ParseError, Poly};
 
 pub mod margin;
+pub mod model;
 
 pub mod modes;
 pub mod routh;
