@@ -215,6 +215,96 @@ impl Poly {
         Poly::from_descending(&c[..=deg]).ok()
     }
 
+    /// The terms of even (`odd = false`) or odd power; `None` when there are none.
+    pub fn parity_part(&self, odd: bool) -> Option<Poly> {
+        let mut asc = [0.0; CAPACITY];
+        for (k, slot) in asc.iter_mut().enumerate().take(self.degree() + 1) {
+            if (k % 2 == 1) == odd {
+                *slot = self.coeff(k);
+            }
+        }
+        Poly::from_ascending(&asc[..=self.degree()]).ok()
+    }
+
+    /// Largest coefficient magnitude.
+    pub fn max_abs(&self) -> f64 {
+        self.coeffs()
+            .iter()
+            .fold(0.0, |m, &c| libm::fmax(m, libm::fabs(c)))
+    }
+
+    /// Polynomial division `self = q·d + r`; remainder coefficients below
+    /// `tol·max|self|` are dropped, and `r` is `None` when nothing is left.
+    pub fn div_rem(&self, d: &Poly, tol: f64) -> (Option<Poly>, Option<Poly>) {
+        let n = self.degree();
+        let m = d.degree();
+        if n < m {
+            return (None, Some(*self));
+        }
+        let mut r = [0.0; CAPACITY];
+        r[..=n].copy_from_slice(self.coeffs());
+        let mut q = [0.0; CAPACITY];
+        let lead = d.coeffs()[0];
+        for i in 0..=n - m {
+            let f = r[i] / lead;
+            q[i] = f;
+            for (j, &dc) in d.coeffs().iter().enumerate() {
+                r[i + j] -= f * dc;
+            }
+            r[i] = 0.0;
+        }
+        let scale = tol * self.max_abs();
+        for v in &mut r[n - m + 1..=n] {
+            if libm::fabs(*v) <= scale {
+                *v = 0.0;
+            }
+        }
+        (
+            Poly::from_descending(&q[..=n - m]).ok(),
+            Poly::from_descending(&r[n - m + 1..=n]).ok(),
+        )
+    }
+
+    /// Monic greatest common divisor by Euclid's algorithm with relative tolerance `tol`
+    /// on the remainders (a constant `1` when the polynomials are coprime).
+    pub fn gcd(&self, other: &Poly, tol: f64) -> Poly {
+        let (mut a, mut b) = if self.degree() >= other.degree() {
+            (self.monic(), other.monic())
+        } else {
+            (other.monic(), self.monic())
+        };
+        loop {
+            if b.degree() == 0 {
+                return Poly::one();
+            }
+            match a.div_rem(&b, tol).1 {
+                None => return b,
+                Some(r) => {
+                    a = b;
+                    b = r.monic();
+                }
+            }
+        }
+    }
+
+    /// Divided by its leading coefficient.
+    pub fn monic(&self) -> Poly {
+        let mut p = *self;
+        let lead = self.c[0];
+        for v in &mut p.c[..p.len] {
+            *v /= lead;
+        }
+        p.c[0] = 1.0;
+        p
+    }
+
+    /// The constant polynomial 1.
+    pub fn one() -> Poly {
+        let mut c = [0.0; CAPACITY];
+        c[0] = 1.0;
+        Poly { c, len: 1 }
+    }
+
     /// Number of roots at the origin (trailing zero coefficients) and the polynomial with
     /// those factors of `s` divided out.
     pub fn strip_origin_roots(&self) -> (usize, Poly) {
@@ -567,5 +657,15 @@ mod tests {
         );
         assert!(Poly::from_descending(&[f64::NAN]).is_err());
         assert!(Poly::parse("s^10").unwrap().mul(&b).is_none());
+        // (s^2+1)^2 (s+1): even part s^4 + 2s^2 + 1, odd part s^5 + 2s^3 + s; gcd (s^2+1)^2.
+        let e = sq.parity_part(false).unwrap();
+        let o = sq.parity_part(true).unwrap();
+        assert_eq!(e.coeffs(), [1.0, 0.0, 2.0, 0.0, 1.0]);
+        assert_eq!(o.coeffs(), [1.0, 0.0, 2.0, 0.0, 1.0, 0.0]);
+        assert_eq!(e.gcd(&o, 1e-9).coeffs(), [1.0, 0.0, 2.0, 0.0, 1.0]);
+        let (q, r) = sq.div_rem(&a, 1e-12);
+        assert_eq!(q.unwrap().coeffs(), [1.0, 1.0, 1.0, 1.0]);
+        assert!(r.is_none());
+        assert_eq!(b.gcd(&a, 1e-9).coeffs(), [1.0]);
     }
 }

@@ -7,7 +7,8 @@
 //!
 //! Tolerances (relative to `max(1, |z|)`):
 //! * [`AXIS_TOL`] = 1e-6: a root with `|Re z| ≤ AXIS_TOL·max(1,|z|)` is "on the jω axis";
-//! * [`CLUSTER_TOL`] = 1e-5: roots closer than this are counted as one repeated root.
+//! * [`CLUSTER_TOL`] = 1e-5: roots closer than this are counted as one repeated root;
+//! * [`IMAG_TOL`] = 1e-7: smaller imaginary parts are set to zero (real roots).
 //!
 //! No panics; a polynomial whose iteration does not converge comes back as an error value.
 
@@ -18,8 +19,9 @@ use super::poly::{MAX_DEGREE, Poly};
 pub const AXIS_TOL: f64 = 1e-6;
 /// Relative distance under which two roots count as one repeated root.
 pub const CLUSTER_TOL: f64 = 1e-5;
-/// Imaginary parts below `IMAG_TOL·max(1,|z|)` are set to zero (real roots).
-pub const IMAG_TOL: f64 = 1e-9;
+/// Imaginary parts below `IMAG_TOL·max(1,|z|)` are set to zero: real roots, including a
+/// double real root, which the iteration returns as a pair `x ± j·O(sqrt(eps))`.
+pub const IMAG_TOL: f64 = 1e-7;
 
 const MAX_ITER: usize = 800;
 

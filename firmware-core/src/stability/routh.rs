@@ -8,8 +8,11 @@
 //!   are jω roots (repeated when `k ≥ 2`).
 //! * **zero first element** (row not all zero): replaced by `ε·max|row|` and the table is
 //!   finished; this is repeated for ε = 1e-3, 1e-6, 1e-9 and the first-column sign pattern of
-//!   the last two must agree (the limit ε → 0⁺). The ε method can hide jω roots, so the counts
-//!   are cross-checked against the roots.
+//!   the last two must agree (the limit ε → 0⁺). The ε method can hide jω roots (the zero row
+//!   they would cause is perturbed away), so whenever ε was needed the factor
+//!   `g = gcd(even part, odd part)` (the roots that come in pairs `z, −z`, jω roots among
+//!   them) is split off and counted by its own table (a zero row at once) and that of `p/g`;
+//!   and the counts are cross-checked against the roots.
 //! * **zero row** at `s^k`: the row above is the auxiliary polynomial `A(s)` (a factor of the
 //!   characteristic polynomial, roots symmetric about the origin); its derivative replaces the
 //!   zero row. Sign changes from the auxiliary row down are RHP roots of `A`, so
@@ -32,6 +35,8 @@ pub const MAX_COLS: usize = MAX_DEGREE / 2 + 1;
 pub const ZERO_TOL: f64 = 1e-10;
 /// The ε values tried, relative to the largest entry of the row (limit ε → 0⁺).
 pub const EPSILONS: [f64; 3] = [1e-3, 1e-6, 1e-9];
+/// Relative tolerance of the Euclid remainders in `gcd(even part, odd part)`.
+pub const GCD_TOL: f64 = 1e-9;
 
 /// A special case met while building the table.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -64,6 +69,17 @@ pub enum SpecialCase {
     },
     /// The ε sign pattern changed between the two smallest ε (limit not reached).
     EpsilonInconclusive,
+    /// The ε method was needed and the polynomial has a factor `g(s)` whose roots come in
+    /// pairs `z, −z` (jω roots among them), `g = gcd(even part, odd part)`. The ε table can
+    /// hide such roots, so the counts come from the tables of `g` and of `p/g` instead.
+    SymmetricFactor {
+        /// The factor (even polynomial).
+        factor: Poly,
+        /// RHP roots of the factor.
+        rhp_roots: usize,
+        /// jω roots of the factor (with multiplicity).
+        jw_roots: usize,
+    },
 }
 
 impl SpecialCase {
@@ -75,6 +91,7 @@ impl SpecialCase {
             SpecialCase::ZeroRow { .. } => "zero_row",
             SpecialCase::RootsDisagree { .. } => "roots_disagree",
             SpecialCase::EpsilonInconclusive => "epsilon_inconclusive",
+            SpecialCase::SymmetricFactor { .. } => "symmetric_factor",
         }
     }
 }
@@ -106,6 +123,7 @@ pub struct Routh {
     epsilon: Option<f64>,
     special: Vec<SpecialCase, 16>,
     sign_changes: usize,
+    rhp_table: usize,
     jw_table: usize,
     repeated_jw: bool,
     roots: Roots,
@@ -208,13 +226,29 @@ fn sign_changes(s: &[i8]) -> usize {
     s.windows(2).filter(|w| w[0] * w[1] < 0).count()
 }
 
+/// `q = g·r` with `g = gcd(even part, odd part)` of degree ≥ 1: the tables of `g` and `r`.
+fn symmetric_split(q: &Poly) -> Result<Option<(Poly, Routh, Routh)>, RouthError> {
+    let (Some(e), Some(o)) = (q.parity_part(false), q.parity_part(true)) else {
+        return Ok(None);
+    };
+    let g = e.gcd(&o, GCD_TOL);
+    if g.degree() == 0 || g.degree() == q.degree() {
+        return Ok(None);
+    }
+    let (Some(r), None) = q.div_rem(&g, GCD_TOL) else {
+        return Ok(None);
+    };
+    // r has no symmetric factor left and g has no odd part: neither splits again.
+    Ok(Some((g, Routh::new(&g)?, Routh::new(&r)?)))
+}
+
 impl Routh {
     /// Build the table for `p` (any sign of the leading coefficient).
     pub fn new(p: &Poly) -> Result<Routh, RouthError> {
         let all_roots = roots(p).map_err(RouthError::Roots)?;
         let (origin, q) = p.strip_origin_roots();
         let mut special: Vec<SpecialCase, 16> = Vec::new();
-        let push = |s: &mut Vec<SpecialCase, 16>, c| {
+        let push = |s: &mut Vec<SpecialCase, 16>, c: SpecialCase| {
             s.push(c).map_err(|_| RouthError::TooManySpecialCases)
         };
         if origin > 0 {
@@ -257,8 +291,24 @@ impl Routh {
         for &power in &pass.zero_first {
             push(&mut special, SpecialCase::ZeroFirstElement { power })?;
         }
+        let mut rhp_table = changes;
+        if pass.used_eps {
+            if let Some((g, tg, tr)) = symmetric_split(&q)? {
+                rhp_table = tg.rhp_roots() + tr.rhp_roots();
+                jw_table = origin + tg.jw_roots() + tr.jw_roots();
+                repeated_jw = origin >= 2 || tg.repeated_jw() || tr.repeated_jw();
+                push(
+                    &mut special,
+                    SpecialCase::SymmetricFactor {
+                        factor: g,
+                        rhp_roots: tg.rhp_roots(),
+                        jw_roots: tg.jw_roots(),
+                    },
+                )?;
+            }
+        }
         let (_, jw_r, rhp_r) = all_roots.count_halves();
-        if jw_r != jw_table || rhp_r != changes {
+        if jw_r != jw_table || rhp_r != rhp_table {
             push(
                 &mut special,
                 SpecialCase::RootsDisagree {
@@ -274,6 +324,7 @@ impl Routh {
             epsilon,
             special,
             sign_changes: changes,
+            rhp_table,
             jw_table,
             repeated_jw: repeated_jw || all_roots.has_repeated_axis_root(),
             roots: all_roots,
@@ -317,9 +368,10 @@ impl Routh {
         self.sign_changes
     }
 
-    /// RHP roots by the table.
+    /// RHP roots by the table (equal to [`Routh::sign_changes`] unless a
+    /// [`SpecialCase::SymmetricFactor`] was split off).
     pub fn rhp_roots(&self) -> usize {
-        self.sign_changes
+        self.rhp_table
     }
 
     /// jω-axis roots by the table (with multiplicity, including the origin).
@@ -339,12 +391,12 @@ impl Routh {
 
     /// Table and roots give the same RHP and jω counts.
     pub fn roots_agree(&self) -> bool {
-        self.rhp_from_roots == self.sign_changes && self.jw_from_roots == self.jw_table
+        self.rhp_from_roots == self.rhp_table && self.jw_from_roots == self.jw_table
     }
 
     /// Asymptotically stable: no RHP and no jω root, by the table and by the roots.
     pub fn stable(&self) -> bool {
-        self.sign_changes == 0
+        self.rhp_table == 0
             && self.jw_table == 0
             && self.rhp_from_roots == 0
             && self.jw_from_roots == 0
@@ -472,11 +524,82 @@ mod tests {
     }
 
     #[test]
+    fn epsilon_table_hiding_jw_roots_is_caught() {
+        // (s − 1)^2 (s^2 + 1)(s^2 + 2s + 2) = s^6 − 2s^3 + s^2 − 2s + 2 (found by the
+        // property test below): a zero first element at s^5 and the ε table shows 4 sign
+        // changes and no zero row, hiding ±j. gcd(even, odd) = s^2 + 1 is split off: the
+        // counts become 2 RHP (the double root at 1) and 2 jω roots, as the roots say.
+        let r = table("s^6 - 2 s^3 + s^2 - 2 s + 2");
+        assert_eq!(r.sign_changes(), 4);
+        assert_eq!((r.rhp_roots(), r.jw_roots()), (2, 2));
+        assert!(r.roots_agree());
+        let split = r.special_cases().iter().find_map(|c| match c {
+            SpecialCase::SymmetricFactor {
+                factor,
+                rhp_roots,
+                jw_roots,
+            } => Some((factor.coeffs().to_vec(), *rhp_roots, *jw_roots)),
+            _ => None,
+        });
+        assert_eq!(split, Some((std::vec![1.0, 0.0, 1.0], 0, 2)));
+        assert!(!r.stable() && !r.marginal());
+    }
+
+    #[test]
     fn epsilon_example_with_two_rhp_roots() {
         // s^4 + s^3 + 2s^2 + 2s + 3 (worked by hand): zero at s^2, first column
         // 1, 1, ε, 2 − 3/ε, 3 → two sign changes, two RHP roots (numpy.roots: 0.40574 ± 1.29283j).
         let r = table("s^4 + s^3 + 2 s^2 + 2 s + 3");
         assert_eq!((r.rhp_roots(), r.jw_roots()), (2, 0));
         assert!(r.roots_agree());
+    }
+}
+
+#[cfg(test)]
+mod props {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// A factor with known root locations: `(s + a)` or `(s² + b s + c)`, c > 0.
+    #[derive(Debug, Clone)]
+    enum Factor {
+        Real(i32),
+        Quad(i32, i32),
+    }
+
+    fn factor() -> impl Strategy<Value = Factor> {
+        prop_oneof![
+            (-3i32..=3)
+                .prop_filter("non-zero", |a| *a != 0)
+                .prop_map(Factor::Real),
+            ((-3i32..=3), (1i32..=4)).prop_map(|(b, c)| Factor::Quad(b, c)),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+        /// Products of factors with known roots: the table's RHP and jω counts (with
+        /// multiplicity) equal the construction's, whatever special cases occur.
+        #[test]
+        fn counts_match_the_construction(fs in proptest::collection::vec(factor(), 1..=5)) {
+            let mut p = Poly::from_descending(&[1.0]).unwrap();
+            let (mut rhp, mut jw) = (0usize, 0usize);
+            for f in &fs {
+                let q = match *f {
+                    Factor::Real(a) => {
+                        if a < 0 { rhp += 1; }
+                        Poly::from_descending(&[1.0, a as f64]).unwrap()
+                    }
+                    Factor::Quad(b, c) => {
+                        match b.signum() { 1 => {}, -1 => rhp += 2, _ => jw += 2 }
+                        Poly::from_descending(&[1.0, b as f64, c as f64]).unwrap()
+                    }
+                };
+                match p.mul(&q) { Some(r) => p = r, None => return Ok(()) }
+            }
+            let t = Routh::new(&p).unwrap();
+            prop_assert_eq!((t.rhp_roots(), t.jw_roots()), (rhp, jw), "{} {:?}", p, t.special_cases());
+            prop_assert_eq!(t.stable(), rhp == 0 && jw == 0);
+        }
     }
 }

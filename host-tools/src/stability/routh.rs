@@ -19,13 +19,13 @@ pub struct RowReport {
 /// One special case met.
 #[derive(Debug, Clone, Serialize)]
 pub struct SpecialReport {
-    /// `zero_first_element`, `zero_row`, `origin_roots`, `roots_disagree`,
-    /// `epsilon_inconclusive`.
+    /// `zero_first_element`, `zero_row`, `origin_roots`, `symmetric_factor`,
+    /// `roots_disagree`, `epsilon_inconclusive`.
     pub kind: String,
     /// Power of the row concerned (zero first element, zero row).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub power: Option<usize>,
-    /// Auxiliary polynomial (zero row).
+    /// Auxiliary polynomial (zero row) or the split-off factor (symmetric factor).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub aux_polynomial: Option<String>,
     /// Roots of the auxiliary polynomial as `[re, im]` (zero row).
@@ -135,6 +135,21 @@ pub fn routh_report(p: &Poly) -> Result<RouthReport, StabilityError> {
                     t.jw_roots()
                 );
                 warnings.push(s.note.clone());
+            }
+            SpecialCase::SymmetricFactor {
+                factor,
+                rhp_roots,
+                jw_roots,
+            } => {
+                s.aux_polynomial = Some(factor.to_string());
+                s.aux_roots = Some(root_pairs(&factor)?);
+                s.jw_roots = Some(jw_roots);
+                s.note = format!(
+                    "the ε table can hide roots in pairs z, −z: gcd(even, odd part) = {factor} \
+                     split off ({rhp_roots} RHP, {jw_roots} jω roots); counts from the tables \
+                     of the factor and the quotient, not from the ε table's {} sign changes",
+                    t.sign_changes()
+                );
             }
             SpecialCase::EpsilonInconclusive => {
                 s.note = "the sign pattern changed between ε = 1e-6 and 1e-9".to_owned();
