@@ -669,3 +669,30 @@ mod tests {
         assert_eq!(b.gcd(&a, 1e-9).coeffs(), [1.0]);
     }
 }
+
+#[cfg(test)]
+mod props {
+    use super::*;
+    use proptest::prelude::*;
+    use std::string::ToString;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+        /// Display then parse gives the same coefficients (shortest round-trip numbers).
+        #[test]
+        fn display_parse_round_trip(c in proptest::collection::vec(-1e3f64..1e3, 1..=11)) {
+            if let Ok(p) = Poly::from_descending(&c) {
+                let q = Poly::parse(&p.to_string()).unwrap();
+                prop_assert_eq!(p.coeffs(), q.coeffs());
+            }
+        }
+
+        /// Any text gives a polynomial or an error whose offset lies inside the text.
+        #[test]
+        fn never_panics(t in "[ s0-9.eE^*+\\-,\\[\\]xS]{0,40}") {
+            if let Err(e) = Poly::parse(&t) {
+                prop_assert!(e.offset <= t.len());
+            }
+        }
+    }
+}

@@ -368,3 +368,45 @@ mod tests {
         }
     }
 }
+
+#[cfg(test)]
+mod props {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+        /// Polynomials built from distinct known roots (real, and conjugate pairs spread on
+        /// an annulus 0.1..10): every root is recovered to 1e-7·max(1, |z|).
+        #[test]
+        fn recovers_constructed_roots(
+            reals in proptest::collection::vec(-10.0f64..10.0, 0..4),
+            pairs in proptest::collection::vec((-10.0f64..10.0, 0.1f64..10.0), 0..4),
+        ) {
+            let mut want: std::vec::Vec<Complex> = std::vec::Vec::new();
+            let mut p = Poly::from_descending(&[1.0]).unwrap();
+            for &r in &reals {
+                want.push(Complex::real(r));
+                p = p.mul(&Poly::from_descending(&[1.0, -r]).unwrap()).unwrap();
+            }
+            for &(re, im) in &pairs {
+                want.push(Complex::new(re, im));
+                want.push(Complex::new(re, -im));
+                let q = Poly::from_descending(&[1.0, -2.0 * re, re * re + im * im]).unwrap();
+                p = p.mul(&q).unwrap();
+            }
+            // Keep the roots distinct (clusters are covered by the repeated-root tests).
+            for i in 0..want.len() {
+                for j in 0..i {
+                    prop_assume!((want[i] - want[j]).abs() > 0.05);
+                }
+            }
+            let got = roots(&p).unwrap();
+            prop_assert_eq!(got.len(), want.len());
+            for w in &want {
+                let d = got.as_slice().iter().map(|g| (*g - *w).abs()).fold(f64::INFINITY, f64::min);
+                prop_assert!(d <= 1e-7 * libm::fmax(1.0, w.abs()), "{} {:?}: {:?}", p, w, got);
+            }
+        }
+    }
+}
