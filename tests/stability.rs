@@ -491,3 +491,54 @@ fn model_on_the_thesis_vehicle_runs_and_rejects_extrapolation() {
         "{err}"
     );
 }
+
+#[test]
+fn modes_cap_from_flight_condition() {
+    // s^2 + 2s + 4: ω_n = 2 rad/s, ζ = 0.5. n/α = q̄·S·C_Lα/W = 100·0.5·4/(2·9.80665)
+    // = 10.197 g/rad, CAP = 4/10.197 = 0.3923: Category A Level 1 (0.28–3.6, ω_n ≥ 1);
+    // with n/α = 30 g/rad, CAP = 0.133 is below the Level-2 band (0.16): null.
+    let m = json(&[
+        "stability",
+        "modes",
+        "--den",
+        "s^2 + 2 s + 4",
+        "--mode",
+        "short-period",
+        "--category",
+        "A",
+        "--q-bar-pa",
+        "100",
+        "--wing-area-m2",
+        "0.5",
+        "--cla-per-rad",
+        "4",
+        "--mass-kg",
+        "2",
+        "--json",
+    ]);
+    let cap = m[0]["cap"].as_f64().unwrap();
+    assert!(
+        (cap - 4.0 / (100.0 * 0.5 * 4.0 / (2.0 * 9.80665))).abs() < 1e-12,
+        "{cap}"
+    );
+    assert_eq!(
+        (m[0]["omega_n"].as_f64(), m[0]["zeta"].as_f64()),
+        (Some(2.0), Some(0.5))
+    );
+    assert_eq!(m[0]["level"], 1);
+    let m = json(&[
+        "stability",
+        "modes",
+        "--den",
+        "s^2 + 2 s + 4",
+        "--mode",
+        "short-period",
+        "--category",
+        "A",
+        "--n-alpha",
+        "30",
+        "--json",
+    ]);
+    assert_eq!(m[0]["damping_level"], 1);
+    assert_eq!(m[0]["level"], Value::Null);
+}

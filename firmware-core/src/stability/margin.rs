@@ -110,6 +110,37 @@ impl Derivatives {
         })
     }
 
+    /// Central finite differences of an aerodynamic model `f(α_rad, h/c) -> (C_L, C_m)`
+    /// (e.g. the aero core's lattice solver) about `(alpha_rad, h_over_c)` with steps
+    /// `d_alpha_rad`, `d_h_over_c`: C_Lα and C_mα per rad, C_Lh and C_mh per unit h/c.
+    /// Exact for quadratic `f`; truncation error O(step²) otherwise. Returns `None` when a
+    /// step is not positive or the height step would reach h/c ≤ 0.
+    pub fn from_finite_differences<F: FnMut(f64, f64) -> (f64, f64)>(
+        mut f: F,
+        alpha_rad: f64,
+        h_over_c: f64,
+        d_alpha_rad: f64,
+        d_h_over_c: f64,
+    ) -> Option<Derivatives> {
+        if !(d_alpha_rad > 0.0 && d_h_over_c > 0.0 && h_over_c - d_h_over_c > 0.0) {
+            return None;
+        }
+        let (la_p, ma_p) = f(alpha_rad + d_alpha_rad, h_over_c);
+        let (la_m, ma_m) = f(alpha_rad - d_alpha_rad, h_over_c);
+        let (lh_p, mh_p) = f(alpha_rad, h_over_c + d_h_over_c);
+        let (lh_m, mh_m) = f(alpha_rad, h_over_c - d_h_over_c);
+        let d = Derivatives {
+            cl_alpha: (la_p - la_m) / (2.0 * d_alpha_rad),
+            cm_alpha: (ma_p - ma_m) / (2.0 * d_alpha_rad),
+            cl_h: (lh_p - lh_m) / (2.0 * d_h_over_c),
+            cm_h: (mh_p - mh_m) / (2.0 * d_h_over_c),
+        };
+        let ok = [d.cl_alpha, d.cm_alpha, d.cl_h, d.cm_h]
+            .iter()
+            .all(|v| v.is_finite());
+        ok.then_some(d)
+    }
+
     /// Smallest and largest `D` when each derivative may be off by up to its entry in
     /// `half_width` (e.g. half a unit in the last printed digit). `D` is bilinear, so the
     /// extremes are at the corners of the box. A range that straddles 0 means the printed
@@ -194,6 +225,24 @@ mod tests {
         assert_eq!(mo.d, -m.d);
         assert_eq!(mo.ssm, m.ssm);
         assert!(!mo.conventions_agree());
+    }
+
+    #[test]
+    fn finite_differences_of_a_quadratic_model_are_exact() {
+        // C_L = 2.3α + 0.5α² − 4(h/c) + 6(h/c)², C_m = −0.7α + 1.3(h/c) − 2α(h/c):
+        // at α = 0.05, h/c = 0.1 the derivatives are 2.35, −0.9, −2.8, 1.2.
+        let f = |a: f64, h: f64| {
+            (
+                2.3 * a + 0.5 * a * a - 4.0 * h + 6.0 * h * h,
+                -0.7 * a + 1.3 * h - 2.0 * a * h,
+            )
+        };
+        let d = Derivatives::from_finite_differences(f, 0.05, 0.1, 1e-3, 1e-3).unwrap();
+        assert!((d.cl_alpha - 2.35).abs() < 1e-9, "{d:?}");
+        assert!((d.cm_alpha + 0.9).abs() < 1e-9, "{d:?}");
+        assert!((d.cl_h + 2.8).abs() < 1e-9, "{d:?}");
+        assert!((d.cm_h - 1.2).abs() < 1e-9, "{d:?}");
+        assert!(Derivatives::from_finite_differences(f, 0.05, 0.1, 1e-3, 0.2).is_none());
     }
 
     #[test]

@@ -44,8 +44,20 @@ enum Cmd {
         category: CatArg,
         /// Load factor per angle of attack n/α = q̄·S·C_Lα/W, g/rad (enables the CAP check
         /// for the short period).
-        #[arg(long)]
+        #[arg(long, conflicts_with_all = ["q_bar_pa", "wing_area_m2", "cla_per_rad", "mass_kg"])]
         n_alpha: Option<f64>,
+        /// Dynamic pressure q̄, Pa (with --wing-area-m2, --cla-per-rad, --mass-kg: n/α).
+        #[arg(long, requires_all = ["wing_area_m2", "cla_per_rad", "mass_kg"])]
+        q_bar_pa: Option<f64>,
+        /// Wing area S, m².
+        #[arg(long, requires = "q_bar_pa")]
+        wing_area_m2: Option<f64>,
+        /// Lift-curve slope C_Lα, per rad.
+        #[arg(long, requires = "q_bar_pa")]
+        cla_per_rad: Option<f64>,
+        /// Mass, kg (W = m·g0).
+        #[arg(long, requires = "q_bar_pa")]
+        mass_kg: Option<f64>,
         /// Print JSON (one object per oscillatory pair) instead of the table.
         #[arg(long)]
         json: bool,
@@ -150,8 +162,23 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             mode,
             category,
             n_alpha,
+            q_bar_pa,
+            wing_area_m2,
+            cla_per_rad,
+            mass_kg,
             json,
         } => {
+            let n_alpha = match (q_bar_pa, wing_area_m2, cla_per_rad, mass_kg) {
+                (Some(q), Some(s), Some(a), Some(m)) => Some(
+                    firmware_core::stability::modes::n_alpha(q, s, a, m * firmware_core::units::G0),
+                ),
+                _ => n_alpha,
+            };
+            if let Some(n) = n_alpha {
+                if !(n.is_finite() && n > 0.0) {
+                    anyhow::bail!("n/α = {n} g/rad: must be a positive number");
+                }
+            }
             let den = parse_poly("--den", &den)?;
             let num = num.map(|n| parse_poly("--num", &n)).transpose()?;
             let mode = match mode {
