@@ -521,10 +521,8 @@ fn modes_cap_from_flight_condition() {
         (cap - 4.0 / (100.0 * 0.5 * 4.0 / (2.0 * 9.80665))).abs() < 1e-12,
         "{cap}"
     );
-    assert_eq!(
-        (m[0]["omega_n"].as_f64(), m[0]["zeta"].as_f64()),
-        (Some(2.0), Some(0.5))
-    );
+    assert!((m[0]["omega_n"].as_f64().unwrap() - 2.0).abs() < 1e-12);
+    assert!((m[0]["zeta"].as_f64().unwrap() - 0.5).abs() < 1e-12);
     assert_eq!(m[0]["level"], 1);
     let m = json(&[
         "stability",
