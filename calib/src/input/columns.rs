@@ -37,6 +37,8 @@ pub(crate) fn read_table(path: &Path, body: &[u8]) -> Result<Table, CalibError> 
         .flexible(true)
         .has_headers(true)
         .trim(csv::Trim::All)
+        // `#` lines are comments (metadata written by `wigbench calib record`).
+        .comment(Some(b'#'))
         .from_reader(body);
     // With CRLF line ends the CSV reader puts a record's start on the previous line's `\n`
     // (its line counter has not passed it yet): correct for that.

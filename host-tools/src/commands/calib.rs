@@ -27,6 +27,33 @@ enum Command {
     Fit(Box<FitArgs>),
     /// Thrust and its 95 % prediction interval at given RPM from a calib.toml.
     Apply(ApplyArgs),
+    /// Record a live rig session (ESC telemetry + load cell) into the rig table `fit` reads.
+    Record(Box<RecordCmd>),
+    /// Tare a raw-count load cell, or scale it with a known mass.
+    Loadcell(super::calib_rig::LoadcellArgs),
+}
+
+/// `calib record` plus the optional fit at the end.
+#[derive(clap::Args)]
+struct RecordCmd {
+    #[command(flatten)]
+    record: super::calib_rig::RecordArgs,
+    /// Fit the recorded steps at the end and write a calibration file.
+    #[arg(long)]
+    fit: bool,
+    /// Model for --fit.
+    #[arg(long, default_value = "auto")]
+    model: String,
+    /// Calibration file written by --fit.
+    #[arg(long, default_value = "calib.toml")]
+    calib_out: PathBuf,
+}
+
+/// Parses a `fit` command line (used by `record --fit`, so both share every default).
+#[derive(clap::Parser)]
+struct FitOnly {
+    #[command(flatten)]
+    args: FitArgs,
 }
 
 #[derive(clap::Args)]
@@ -98,6 +125,29 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     match args.command {
         Command::Fit(a) => fit(*a),
         Command::Apply(a) => apply(a),
+        Command::Record(r) => {
+            let RecordCmd {
+                record,
+                fit: do_fit,
+                model,
+                calib_out,
+            } = *r;
+            let rig = super::calib_rig::run_record(record)?;
+            if do_fit {
+                use clap::Parser as _;
+                let argv = [
+                    "fit".as_ref(),
+                    rig.as_os_str(),
+                    "--model".as_ref(),
+                    model.as_ref(),
+                    "--out".as_ref(),
+                    calib_out.as_os_str(),
+                ];
+                fit(FitOnly::try_parse_from(argv)?.args)?;
+            }
+            Ok(())
+        }
+        Command::Loadcell(a) => super::calib_rig::run_loadcell(a),
     }
 }
 

@@ -197,7 +197,7 @@ pub fn analyse(points: &[(f64, f64, f64)], cfg: &StepConfig) -> RigAnalysis {
 }
 
 /// Write the rig table `calib fit` reads: `#` metadata lines, then
-/// `rpm,thrust_n,rpm_se,thrust_se_n,samples,start_s,end_s,rpm_drift,sweep`.
+/// `rpm,thrust_n,rpm_stderr,stderr_thrust_n,samples,start_s,end_s,rpm_drift,sweep`.
 pub fn write_rig_csv<W: Write>(
     w: &mut W,
     a: &RigAnalysis,
@@ -214,7 +214,7 @@ pub fn write_rig_csv<W: Write>(
     }
     writeln!(
         w,
-        "rpm,thrust_n,rpm_se,thrust_se_n,samples,start_s,end_s,rpm_drift,sweep"
+        "rpm,thrust_n,rpm_stderr,stderr_thrust_n,samples,start_s,end_s,rpm_drift,sweep"
     )?;
     for s in &a.steps {
         writeln!(
