@@ -30,7 +30,8 @@ pub struct Args {
     /// Vehicle description (motors, poles, Mfactor).
     #[arg(long)]
     vehicle: Option<PathBuf>,
-    /// Thrust calibration file (calib.toml).
+    /// Thrust calibration file (calib.toml, written by `wigbench calib`); the same law is used
+    /// for every motor. Its prediction interval enters thrust_*_pi_n and drag_u_n.
     #[arg(long, conflicts_with = "thesis_line")]
     calib: Option<PathBuf>,
     /// Use the thesis line T = 0.0003·RPM − 0.334 kgf per motor (the default without --calib).
@@ -146,10 +147,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         config.mfactor = m;
     }
     if let Some(path) = &args.calib {
-        anyhow::bail!(
-            "{}: calib.toml support is not available yet in this build; use --thesis-line",
-            path.display()
-        );
+        config.calibration = calib::CalibFile::load(path)?;
     }
     config.resample.dt_s = args.dt;
     config.resample.max_age_s = args.max_age;
