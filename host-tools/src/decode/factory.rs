@@ -2,19 +2,14 @@
 //! (`XxxDecoder::new(channel, motor)`, a [`SampleSource`]).
 
 use firmware_core::sample::{MotorConfig, Protocol};
-use firmware_core::stream::{SampleSource, fdr, kiss, vector, vesc};
+use firmware_core::stream::{
+    SampleSource, fdr, hobbywing_v3, hobbywing_v4, hobbywing_v5, kiss, nmea, vector, vesc, xrotor,
+};
 
 use super::DecodeError;
 
 /// A boxed decoder that can move between threads.
 pub type BoxedSource = Box<dyn SampleSource + Send>;
-
-fn not_yet(protocol: Protocol) -> Result<BoxedSource, DecodeError> {
-    Err(DecodeError::NotAvailable {
-        protocol: protocol.name(),
-        reason: "its decoder is not available yet in this build",
-    })
-}
 
 /// The decoder for `protocol`, reporting on `channel`, converting eRPM with `motor`.
 pub fn decoder_for(
@@ -24,13 +19,19 @@ pub fn decoder_for(
 ) -> Result<BoxedSource, DecodeError> {
     match protocol {
         Protocol::Kiss => Ok(Box::new(kiss::KissDecoder::new(channel, motor))),
-        Protocol::HobbywingV4 => not_yet(protocol),
-        Protocol::HobbywingV3 => not_yet(protocol),
-        Protocol::XRotor => not_yet(protocol),
-        Protocol::HobbywingV5 => not_yet(protocol),
+        Protocol::HobbywingV4 => Ok(Box::new(hobbywing_v4::HobbywingV4Decoder::new(
+            channel, motor,
+        ))),
+        Protocol::HobbywingV3 => Ok(Box::new(hobbywing_v3::HobbywingV3Decoder::new(
+            channel, motor,
+        ))),
+        Protocol::XRotor => Ok(Box::new(xrotor::XRotorDecoder::new(channel, motor))),
+        Protocol::HobbywingV5 => Ok(Box::new(hobbywing_v5::HobbywingV5Decoder::new(
+            channel, motor,
+        ))),
         Protocol::Vesc => Ok(Box::new(vesc::VescDecoder::new(channel, motor))),
         Protocol::Vector => Ok(Box::new(vector::VectorDecoder::new(channel, motor))),
-        Protocol::Nmea => not_yet(protocol),
+        Protocol::Nmea => Ok(Box::new(nmea::NmeaDecoder::new(channel, motor))),
         Protocol::Fdr => Ok(Box::new(fdr::FdrDecoder::new(channel, motor))),
         Protocol::Dshot => Err(DecodeError::NotAvailable {
             protocol: protocol.name(),

@@ -392,8 +392,41 @@ impl FrameSource for CoreFrames {
         Ok(())
     }
 
-    fn nmea(&self, _fix: &GpsFix, _out: &mut Vec<u8>) -> Result<(), String> {
-        Err("the NMEA emit functions are not available yet in this build".to_owned())
+    fn nmea(&self, fix: &GpsFix, out: &mut Vec<u8>) -> Result<(), String> {
+        use firmware_core::units;
+        use firmware_core::wire::nmea::{NmeaDate, NmeaRmc, NmeaVtg};
+        let d = fix.date_ddmmyy;
+        let rmc = NmeaRmc {
+            talker: *b"GP",
+            time_s: Some(fix.utc_s),
+            valid: true,
+            latitude_deg: Some(fix.lat_deg),
+            longitude_deg: Some(fix.lon_deg),
+            speed_knots: Some(fix.speed_kn),
+            course_deg: Some(fix.course_deg),
+            date: Some(NmeaDate {
+                day: (d / 10_000) as u8,
+                month: (d / 100 % 100) as u8,
+                year2: (d % 100) as u8,
+            }),
+            magvar_deg: None,
+            mode: Some(b'A'),
+            nav_status: None,
+        };
+        let vtg = NmeaVtg {
+            talker: *b"GP",
+            course_true_deg: Some(fix.course_deg),
+            course_magnetic_deg: None,
+            speed_knots: Some(fix.speed_kn),
+            speed_kmh: Some(units::knots_to_mps(fix.speed_kn) / units::MPS_PER_KMH),
+            mode: Some(b'A'),
+        };
+        let mut buf = [0u8; 128];
+        let n = rmc.emit(&mut buf).map_err(|e| e.to_string())?;
+        out.extend_from_slice(&buf[..n]);
+        let n = vtg.emit(&mut buf).map_err(|e| e.to_string())?;
+        out.extend_from_slice(&buf[..n]);
+        Ok(())
     }
 }
 
