@@ -318,3 +318,38 @@ fn raw_bytes_recorded_in_mcap_are_decoded_again() {
     assert_eq!(r.code, 2);
     assert!(r.stderr.contains("several raw inputs"), "{}", r.stderr);
 }
+
+#[test]
+fn hobbywing_vectors_decode_and_the_corrupted_xrotor_frame_is_rejected() {
+    let run = |proto: &str, file: &str| {
+        let p = repo(&format!("testdata/vectors/esc/{file}"));
+        let r = decode(&["--protocol", proto, p.to_str().unwrap()]);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        (parse_rows(&r.stdout), r.stderr)
+    };
+    // telemetry-formats.md §3.1: 9B 00 03 DA ... -> eRPM 59,701 (8,529 RPM at 14 poles),
+    // V-ADC 1351 -> 11.88 V (signature scale), T-ADC 3240 -> 29.95 °C; the capture time is kept.
+    let (rows, _) = run("hobbywing-v4", "hobbywing-platinum-v4.hex.txt");
+    let r = rows
+        .iter()
+        .find(|r| r["time_s"] == "12.34004")
+        .expect("frame at 12.340040 s");
+    assert_eq!(num(r, "erpm"), 59_701.0);
+    assert!((num(r, "rpm") - 8_529.0).abs() < 0.5);
+    assert!((num(r, "voltage_v") - 11.88).abs() < 0.005);
+    assert!((num(r, "temperature_c") - 29.95).abs() < 0.01);
+    // §3.2: 9B 00 00 94 00 6B 00 36 0B 78 -> period 2936 µs -> 20,436 eRPM (2,919 RPM at 14 poles).
+    let (rows, _) = run("hobbywing-v3", "hobbywing-platinum-pro-v3.hex.txt");
+    assert_eq!(rows.len(), 3);
+    assert!((num(&rows[0], "erpm") - 20_436.0).abs() < 0.5);
+    assert!((num(&rows[0], "rpm") - 2_919.0).abs() < 0.5);
+    // §3.3: 3 of the 4 data frames pass the byte sum; the bit-corrupted one is rejected.
+    // Idle frame: 24.7 V, -0.01 A; throttle cut: 53.5 V, -0.62 A.
+    let (rows, stderr) = run("xrotor", "hobbywing-xrotor-v4.hex.txt");
+    assert_eq!(rows.len(), 3, "{stderr}");
+    assert!(stderr.contains("1 checksum errors"), "{stderr}");
+    assert!((num(&rows[0], "voltage_v") - 24.7).abs() < 1e-9);
+    assert_eq!(num(&rows[0], "current_a"), -0.01);
+    assert!((num(&rows[2], "voltage_v") - 53.5).abs() < 1e-9);
+    assert_eq!(num(&rows[2], "current_a"), -0.62);
+}

@@ -1,1 +1,444 @@
 //! End-to-end tests of `wigbench replay` (run the real binary on shipped data).
+//!
+//! The key acceptance test replays the shipped SYNTHESISED thesis run
+//! (`logs/thesis-model/{esc0,esc1,gps}.csv`, written by
+//! `cargo run -p host-tools --example synth_thesis_run` from
+//! `testdata/thesis/free_running_telemetry.csv`, Saputra 2011 Table 6.39) and checks that the
+//! steady-segment table reproduces the thesis table: one segment per speed step, speed within
+//! the step and drag within 0.5 % of `total_drag_kg` (issue 9).
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn repo(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(path)
+}
+
+struct Run {
+    code: i32,
+    stdout: String,
+    stderr: String,
+}
+
+fn wigbench(args: &[&str]) -> Run {
+    let out = Command::new(env!("CARGO_BIN_EXE_wigbench"))
+        .args(args)
+        .output()
+        .expect("run wigbench");
+    Run {
+        code: out.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+fn csv_rows(text: &str) -> Vec<HashMap<String, String>> {
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .expect("header")
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    lines
+        .map(|l| {
+            header
+                .iter()
+                .cloned()
+                .zip(l.split(',').map(str::to_owned))
+                .collect()
+        })
+        .collect()
+}
+
+fn num(row: &HashMap<String, String>, col: &str) -> f64 {
+    row.get(col)
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("column {col}: {:?}", row.get(col)))
+}
+
+/// `testdata/thesis/free_running_telemetry.csv`: (speed_knot, rpm, thrust_total_kg, total_drag_kg).
+fn thesis_table() -> Vec<(f64, f64, f64, f64)> {
+    let text = std::fs::read_to_string(repo("testdata/thesis/free_running_telemetry.csv")).unwrap();
+    csv_rows(&text)
+        .iter()
+        .map(|r| {
+            (
+                num(r, "speed_knot"),
+                num(r, "rpm"),
+                num(r, "thrust_total_2_motors_kg"),
+                num(r, "total_drag_kg"),
+            )
+        })
+        .collect()
+}
+
+fn thesis_inputs() -> Vec<String> {
+    vec![
+        format!("kiss:0={}", repo("logs/thesis-model/esc0.csv").display()),
+        format!("kiss:1={}", repo("logs/thesis-model/esc1.csv").display()),
+        format!("nmea={}", repo("logs/thesis-model/gps.csv").display()),
+    ]
+}
+
+/// Check a segments CSV against the thesis table; returns the segments.
+fn check_against_thesis(segments_csv: &str) -> Vec<HashMap<String, String>> {
+    let header = segments_csv.lines().next().unwrap();
+    assert!(
+        header.starts_with(
+            "start_s,end_s,duration_s,samples,speed_mps,speed_kn,rpm_mean,thrust_total_n,drag_n,drag_kgf,drag_u_n,rpm_0,thrust_0_n,rpm_1,thrust_1_n"
+        ),
+        "{header}"
+    );
+    let segs = csv_rows(segments_csv);
+    let table = thesis_table();
+    assert_eq!(segs.len(), table.len(), "one segment per thesis speed step");
+    for (seg, (kn, rpm, thrust_kg, drag_kg)) in segs.iter().zip(&table) {
+        let got_kn = num(seg, "speed_kn");
+        // Speed within the step: closer to this step than to any neighbour (±0.5 kn).
+        assert!((got_kn - kn).abs() < 0.5, "{kn} kn step: speed {got_kn} kn");
+        let drag = num(seg, "drag_kgf");
+        if *drag_kg == 0.0 {
+            assert_eq!(drag, 0.0, "at rest");
+        } else {
+            let rel = (drag - drag_kg).abs() / drag_kg;
+            assert!(
+                rel < 0.005,
+                "{kn} kn: drag {drag} kgf vs thesis {drag_kg} ({rel:.4})"
+            );
+            let thrust_kgf = num(seg, "thrust_total_n") / 9.80665;
+            assert!(
+                (thrust_kgf - thrust_kg).abs() / thrust_kg < 0.005,
+                "{kn} kn: thrust"
+            );
+            let r = num(seg, "rpm_mean");
+            assert!((r - rpm).abs() / rpm < 0.005, "{kn} kn: rpm {r} vs {rpm}");
+        }
+        // drag_n = drag_kgf × 9.80665; the uncertainty is positive where the fans run.
+        assert!((num(seg, "drag_n") - drag * 9.80665).abs() < 1e-9);
+        assert!(num(seg, "duration_s") >= 3.0);
+        assert!(num(seg, "samples") > 100.0);
+        if *rpm > 0.0 {
+            assert!(num(seg, "drag_u_n") > 0.0);
+        }
+    }
+    segs
+}
+
+#[test]
+fn thesis_run_reproduces_the_thesis_table_and_writes_valid_mcap() {
+    let dir = tempfile::tempdir().unwrap();
+    let mcap = dir.path().join("run.mcap");
+    let samples = dir.path().join("run.csv");
+    let segments = dir.path().join("segments.csv");
+    let vehicle = repo("logs/thesis-model/vehicle.toml");
+    let mut args = vec![
+        "replay".to_owned(),
+        "--vehicle".to_owned(),
+        vehicle.display().to_string(),
+    ];
+    args.extend(thesis_inputs());
+    for (flag, p) in [
+        ("-o", &mcap),
+        ("--csv", &samples),
+        ("--segments", &segments),
+    ] {
+        args.push(flag.to_owned());
+        args.push(p.display().to_string());
+    }
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let r = wigbench(&args);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("17 steady segments"), "{}", r.stdout);
+
+    let seg_text = std::fs::read_to_string(&segments).unwrap();
+    let segs = check_against_thesis(&seg_text);
+
+    // Samples CSV: rows on the 0.1 s time base with both motors and drag = total / 0.98.
+    let rows_text = std::fs::read_to_string(&samples).unwrap();
+    assert!(rows_text.starts_with(
+        "time_s,speed_mps,speed_kn,rpm_mean,thrust_total_n,thrust_total_pi_n,drag_n,drag_kgf,extrapolated,rpm_0,thrust_0_n,thrust_0_pi_n,rpm_1,thrust_1_n,thrust_1_pi_n\n"
+    ));
+    let rows = csv_rows(&rows_text);
+    assert!(rows.len() > 1500, "{}", rows.len());
+    for row in rows.iter().filter(|r| !r["drag_n"].is_empty()).take(200) {
+        let total = num(row, "thrust_0_n") + num(row, "thrust_1_n");
+        assert!((num(row, "thrust_total_n") - total).abs() < 1e-9);
+        assert!((num(row, "drag_n") - total / 0.98).abs() < 1e-9);
+    }
+
+    check_mcap(&mcap, segs.len());
+}
+
+/// Minimal JSON-Schema check for the subset our schemas use: `required` keys present and
+/// each property's `type` (a name or a list of names) matching.
+fn validate(schema: &serde_json::Value, msg: &serde_json::Value) {
+    let obj = msg.as_object().expect("message is a JSON object");
+    for key in schema["required"].as_array().expect("required list") {
+        let key = key.as_str().unwrap();
+        assert!(obj.contains_key(key), "missing {key} in {msg}");
+    }
+    let type_ok = |t: &str, v: &serde_json::Value| match t {
+        "number" => v.is_number(),
+        "integer" => v.is_u64() || v.is_i64(),
+        "string" => v.is_string(),
+        "boolean" => v.is_boolean(),
+        "null" => v.is_null(),
+        "array" => v.is_array(),
+        "object" => v.is_object(),
+        other => panic!("schema type {other}"),
+    };
+    let matches = |spec: &serde_json::Value, v: &serde_json::Value| match &spec["type"] {
+        serde_json::Value::String(t) => type_ok(t, v),
+        serde_json::Value::Array(ts) => ts.iter().any(|t| type_ok(t.as_str().unwrap(), v)),
+        _ => true,
+    };
+    for (key, spec) in schema["properties"].as_object().unwrap() {
+        if let Some(v) = obj.get(key) {
+            assert!(matches(spec, v), "{key} = {v} does not match {spec}");
+            if let (Some(items), Some(list)) = (spec.get("items"), v.as_array()) {
+                for item in list {
+                    assert!(matches(items, item), "{key} item {item} vs {items}");
+                }
+            }
+        }
+    }
+}
+
+fn check_mcap(path: &Path, segments: usize) {
+    let data = std::fs::read(path).unwrap();
+    let summary = mcap::Summary::read(&data)
+        .unwrap()
+        .expect("summary written by finish()");
+    assert!(summary.stats.is_some());
+    let mut counts: HashMap<String, u64> = HashMap::new();
+    let mut last_seg = None;
+    for m in mcap::MessageStream::new(&data).unwrap() {
+        let m = m.unwrap();
+        let schema = m
+            .channel
+            .schema
+            .as_ref()
+            .expect("every channel has a schema");
+        assert_eq!(schema.encoding, "jsonschema");
+        assert_eq!(m.channel.message_encoding, "json");
+        let schema_json: serde_json::Value = serde_json::from_slice(&schema.data).unwrap();
+        let msg: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+        validate(&schema_json, &msg);
+        // log_time is the sample time (ns).
+        let t = msg.get("time_s").or_else(|| msg.get("end_s")).unwrap();
+        let t_ns = (t.as_f64().unwrap() * 1e9).round() as u64;
+        assert_eq!(m.log_time, t_ns, "{}", m.channel.topic);
+        if m.channel.topic == "/segments" {
+            last_seg = Some(msg);
+        }
+        *counts.entry(m.channel.topic.clone()).or_default() += 1;
+    }
+    assert_eq!(counts.get("/segments").copied(), Some(segments as u64));
+    // The last segment is the 28 kn step: thesis total_drag_kg 3.59122449 (Table 6.39).
+    let last = last_seg.unwrap();
+    assert!((last["drag_kgf"].as_f64().unwrap() - 3.59122449).abs() / 3.59122449 < 0.005);
+    // /esc/<n>: one message per decoded frame, the same count `wigbench decode` gives.
+    for (topic, file) in [
+        ("/esc/0", "esc0.csv"),
+        ("/esc/1", "esc1.csv"),
+        ("/gps", "gps.csv"),
+    ] {
+        let p = repo(&format!("logs/thesis-model/{file}"));
+        let r = wigbench(&["decode", p.to_str().unwrap()]);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        let decoded = r.stdout.lines().count() as u64 - 1;
+        assert_eq!(counts.get(topic).copied(), Some(decoded), "{topic}");
+    }
+    assert!(counts["/drag"] > 1500);
+}
+
+#[test]
+fn defaults_and_flags_replace_the_vehicle_file() {
+    // Without --vehicle: 2 motors, 14 poles, Mfactor 0.98, the thesis line; the flags say
+    // the same explicitly. Same segments as with logs/thesis-model/vehicle.toml.
+    let dir = tempfile::tempdir().unwrap();
+    let seg = dir.path().join("s.csv");
+    let mut args = vec!["replay".to_owned()];
+    args.extend(thesis_inputs());
+    args.extend(
+        [
+            "--motors",
+            "2",
+            "--poles",
+            "14",
+            "--mfactor",
+            "0.98",
+            "--thesis-line",
+            "--segments",
+        ]
+        .map(str::to_owned),
+    );
+    args.push(seg.display().to_string());
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let r = wigbench(&args);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    check_against_thesis(&std::fs::read_to_string(&seg).unwrap());
+    // The summary table on stdout has one line per segment.
+    assert!(r.stdout.contains("drag_kgf"), "{}", r.stdout);
+    let table_lines = r
+        .stdout
+        .lines()
+        .filter(|l| {
+            l.split_whitespace().count() >= 11 && l.trim_start().starts_with(char::is_numeric)
+        })
+        .count();
+    assert_eq!(table_lines, 17, "{}", r.stdout);
+}
+
+#[test]
+fn bad_inputs_exit_2_naming_file_and_place() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("esc0.csv");
+    std::fs::write(
+        &bad,
+        "Time [s],Value,Parity Error,Framing Error\n0.1,0x21,,\n0.0,0x04,,\n",
+    )
+    .unwrap();
+    let spec = format!("kiss:0={}", bad.display());
+    let r = wigbench(&["replay", &spec]);
+    assert_eq!(r.code, 2);
+    assert!(
+        r.stderr.contains("esc0.csv: line 3: time goes backwards"),
+        "{}",
+        r.stderr
+    );
+
+    let r = wigbench(&["replay", "kis:0=x.csv"]);
+    assert_eq!(r.code, 2);
+    assert!(
+        r.stderr.contains("unknown protocol \"kis\""),
+        "{}",
+        r.stderr
+    );
+
+    let r = wigbench(&["replay", "--mfactor=-1", &spec]);
+    assert_eq!(r.code, 2);
+    assert!(
+        r.stderr.contains("Mfactor -1 must be a positive number"),
+        "{}",
+        r.stderr
+    );
+
+    let bad_vehicle = dir.path().join("v.toml");
+    std::fs::write(&bad_vehicle, "[drag]\nmfactor = 0\n").unwrap();
+    let r = wigbench(&["replay", "--vehicle", bad_vehicle.to_str().unwrap(), &spec]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("v.toml: section [drag]"), "{}", r.stderr);
+    assert!(!r.stderr.contains("panicked"));
+}
+
+fn replay_segments_with(extra: &[String]) -> (Run, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let seg = dir.path().join("s.csv");
+    let mut args = vec!["replay".to_owned()];
+    args.extend(thesis_inputs());
+    args.extend(extra.iter().cloned());
+    args.push("--segments".to_owned());
+    args.push(seg.display().to_string());
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let r = wigbench(&args);
+    let text = std::fs::read_to_string(&seg).unwrap_or_default();
+    (r, text)
+}
+
+#[test]
+fn calib_toml_files_drive_the_thrust() {
+    let dir = tempfile::tempdir().unwrap();
+    // (a) The thesis line written as a calib.toml (calib crate, fixed law): same table.
+    let line = dir.path().join("thesis-line.toml");
+    let law = calib::fixed::parse("0.0003*rpm - 0.334", calib::units::ForceUnit::Kgf).unwrap();
+    calib::CalibFile::from_fixed(
+        &law,
+        2085.0,
+        9900.0,
+        calib::file::Provenance::now(None, None),
+    )
+    .save(&line)
+    .unwrap();
+    let (r, text) = replay_segments_with(&["--calib".into(), line.display().to_string()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    check_against_thesis(&text);
+
+    // (b) The least-squares line of the rig table (equations.md §1: T = 3.07536e-4·RPM −
+    // 0.398732 kgf), fitted by the calib crate with its prediction interval.
+    let rig = calib::read_rig_file(
+        &repo("testdata/thesis/calibration_rig_rpm_thrust.csv"),
+        &calib::ReadOptions::default(),
+    )
+    .unwrap();
+    let fit = calib::fit_rig(
+        &rig,
+        calib::ModelKind::Linear,
+        &calib::FitOptions::default(),
+    )
+    .unwrap();
+    let fitted = dir.path().join("rig-linear.toml");
+    calib::CalibFile::from_fit(&fit, calib::file::Provenance::now(None, None))
+        .save(&fitted)
+        .unwrap();
+    let (r, text) = replay_segments_with(&["--calib".into(), fitted.display().to_string()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let segs = csv_rows(&text);
+    assert_eq!(segs.len(), 17);
+    let table = thesis_table();
+    for (seg, (kn, rpm, _, _)) in segs.iter().zip(&table).skip(1) {
+        let expect_kgf = 2.0 * (3.07536e-4 * rpm - 0.398732) / 0.98;
+        let got = num(seg, "drag_kgf");
+        assert!(
+            (got - expect_kgf).abs() / expect_kgf < 0.005,
+            "{kn} kn: {got} vs {expect_kgf}"
+        );
+        // With a prediction interval the uncertainty includes the calibration part: at least
+        // the sum of the two motors' 95 % PI half-widths / Mfactor, i.e. well above the
+        // statistical part alone (a few hundredths of a newton here).
+        assert!(
+            num(seg, "drag_u_n") > 0.1,
+            "{kn} kn: u = {}",
+            num(seg, "drag_u_n")
+        );
+    }
+
+    let r = wigbench(&[
+        "replay",
+        "--calib",
+        "/nonexistent/calib.toml",
+        &thesis_inputs()[0],
+    ]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("/nonexistent/calib.toml"), "{}", r.stderr);
+}
+
+#[test]
+fn the_shipped_thesis_run_is_what_the_generator_writes() {
+    // logs/README.md: the files are synthesised by the generator with its default parameters;
+    // regenerate them and compare byte for byte (deterministic, fixed seed).
+    use wigbench::replay::synth;
+    let text = std::fs::read_to_string(repo("testdata/thesis/free_running_telemetry.csv")).unwrap();
+    let steps = synth::parse_steps(&text).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let report = synth::generate(
+        steps,
+        &synth::SynthConfig::default(),
+        &synth::CoreFrames,
+        dir.path(),
+    )
+    .unwrap();
+    // logs/README.md: 14 of 5812 and 12 of 5813 frames corrupted.
+    assert_eq!(report.esc_frames, [5812, 5813]);
+    assert_eq!(report.esc_corrupted, [14, 12]);
+    for name in synth::FILES {
+        let shipped = std::fs::read(repo(&format!("logs/thesis-model/{name}"))).unwrap();
+        let fresh = std::fs::read(dir.path().join(name)).unwrap();
+        assert!(
+            shipped == fresh,
+            "{name} differs from the generator's output"
+        );
+    }
+}
