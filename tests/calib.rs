@@ -288,3 +288,74 @@ fn bad_input_exits_2_with_file_and_line() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("bad.csv: not a calibration file"));
 }
+
+#[test]
+fn apply_with_density_and_forward_speed_corrections() {
+    let dir = tempfile::tempdir().unwrap();
+    let cal = dir.path().join("thesis.toml");
+    ok(&[
+        "calib",
+        "fit",
+        "--fixed",
+        "0.0003*rpm - 0.334",
+        "--units",
+        "kgf",
+        "--rpm-range",
+        "2085,9900",
+        "--out",
+        cal.to_str().unwrap(),
+    ]);
+    // 6979 RPM -> 1.7597 kgf = 17.25668... N (thesis Table 6.39). ρ_test/ρ_cal = 1.1025/1.225 = 0.9.
+    // Exit area 0.004 m²: V_e0 = √(0.9·T0/(1.1025·0.004)); V0 = V_e0/2 is x = 0.5, where
+    // equations.md §1 gives T/T0 = 0.6910.
+    let t0 = 1.7597 * 9.80665;
+    let ve0 = (0.9 * t0 / (1.1025 * 0.004_f64)).sqrt();
+    let v0 = format!("{}", 0.5 * ve0);
+    let out = ok(&[
+        "calib",
+        "apply",
+        cal.to_str().unwrap(),
+        "--rpm",
+        "6979",
+        "--json",
+        "--rho-cal",
+        "1.225",
+        "--rho-test",
+        "1.1025",
+        "--speed-mps",
+        &v0,
+        "--exit-area-m2",
+        "0.004",
+    ]);
+    let v: Value = serde_json::from_str(out.trim()).unwrap();
+    assert!((v["density_ratio"].as_f64().unwrap() - 0.9).abs() < 1e-12);
+    assert!((v["thrust_density_corrected_n"].as_f64().unwrap() - 0.9 * t0).abs() < 1e-9);
+    let ratio = v["thrust_at_speed_n"].as_f64().unwrap() / (0.9 * t0);
+    assert!((ratio - 0.6910).abs() < 5e-5, "{ratio}");
+    // Air given as pressure and temperature: ISA 101325 Pa, 288.15 K is 1.2250 kg/m³.
+    let out = ok(&[
+        "calib",
+        "apply",
+        cal.to_str().unwrap(),
+        "--rpm",
+        "6979",
+        "--json",
+        "--cal-air",
+        "101325,288.15",
+        "--rho-test",
+        "1.225",
+    ]);
+    let v: Value = serde_json::from_str(out.trim()).unwrap();
+    assert!((v["density_ratio"].as_f64().unwrap() - 1.0).abs() < 1e-4);
+    let o = wigbench(&[
+        "calib",
+        "apply",
+        cal.to_str().unwrap(),
+        "--rpm",
+        "6979",
+        "--rho-cal",
+        "1.2",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("needs both"));
+}

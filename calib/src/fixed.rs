@@ -57,7 +57,7 @@ fn bad(expr: &str, why: &str) -> CalibError {
     ))
 }
 
-/// Parses `expr` with thrust in `unit`.
+/// Parses `expr` with thrust in `unit` (`^` for powers; see [`parse_law`] for `**`).
 pub fn parse(expr: &str, unit: ForceUnit) -> Result<FixedLaw, CalibError> {
     // Split into signed terms (a sign right after `e`/`E` belongs to a number).
     let s: String = expr.chars().filter(|c| !c.is_whitespace()).collect();
@@ -114,7 +114,6 @@ pub fn parse(expr: &str, unit: ForceUnit) -> Result<FixedLaw, CalibError> {
                     .map_err(|_| bad(expr, &format!("unknown factor `{f}`")))?;
             }
         }
-        // `rpm**k` splits into `rpm`, `k`: handled by the `**` rewrite below.
         if power.fract() == 0.0 && (0.0..=4.0).contains(&power) {
             let k = power as usize;
             poly[k] += coef;

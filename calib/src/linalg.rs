@@ -25,26 +25,29 @@ pub(crate) struct RankDeficient {
     pub condition: f64,
 }
 
-/// Solves the weighted problem; `weights` of `None` means all 1.
+/// Solves the weighted problem; `weights` of `None` means all 1. With `leverage` false the
+/// leverages are not computed (an empty vector), for inner iterations.
 pub(crate) fn weighted_ls(
     x: &DMatrix<f64>,
     y: &[f64],
     weights: Option<&[f64]>,
+    leverage: bool,
 ) -> Result<LsSolution, RankDeficient> {
     let (n, p) = x.shape();
+    let sqrt_w: Option<Vec<f64>> = weights.map(|w| w.iter().map(|v| v.sqrt()).collect());
     let mut a = x.clone();
     let mut b = DVector::from_column_slice(y);
-    if let Some(w) = weights {
+    if let Some(sw) = &sqrt_w {
         for i in 0..n {
-            let sw = w[i].sqrt();
-            b[i] *= sw;
-            for j in 0..p {
-                a[(i, j)] *= sw;
+            b[i] *= sw[i];
+        }
+        for j in 0..p {
+            for i in 0..n {
+                a[(i, j)] *= sw[i];
             }
         }
     }
     let qr = a.qr();
-    let q = qr.q();
     let r = qr.r();
     let sv = r.clone().singular_values();
     let smax = sv.max();
@@ -57,7 +60,9 @@ pub(crate) fn weighted_ls(
     if !(condition.is_finite() && condition < 1e12) {
         return Err(RankDeficient { condition });
     }
-    let qtb = q.tr_mul(&b);
+    // Qᵀb by applying the Householder reflectors (Q is never formed).
+    qr.q_tr_mul(&mut b);
+    let qtb = b.rows(0, p).into_owned();
     let beta = r
         .solve_upper_triangular(&qtb)
         .ok_or(RankDeficient { condition })?;
@@ -65,9 +70,23 @@ pub(crate) fn weighted_ls(
         .solve_upper_triangular(&DMatrix::identity(p, p))
         .ok_or(RankDeficient { condition })?;
     let xtwx_inv = &rinv * rinv.transpose();
-    let leverage = (0..n)
-        .map(|i| (0..p).map(|j| q[(i, j)] * q[(i, j)]).sum())
-        .collect();
+    // hᵢ = ‖(√W·X·R⁻¹)ᵢ‖², the squared row norms of the thin Q.
+    let leverage = if leverage {
+        let mut h = vec![0.0; n];
+        for j in 0..p {
+            for (i, hi) in h.iter_mut().enumerate() {
+                let mut q = 0.0;
+                for k in 0..=j {
+                    q += x[(i, k)] * rinv[(k, j)];
+                }
+                let q = sqrt_w.as_ref().map_or(q, |sw| q * sw[i]);
+                *hi += q * q;
+            }
+        }
+        h
+    } else {
+        Vec::new()
+    };
     Ok(LsSolution {
         beta,
         xtwx_inv,
@@ -85,13 +104,13 @@ mod tests {
         // y = 1 + 2x on x = 0,1,2,3: β = (1, 2); leverages of a line on equally spaced x are
         // 1/n + (x−x̄)²/Sxx = 0.7, 0.3, 0.3, 0.7; (XᵀX)⁻¹[1][1] = 1/Sxx = 0.2.
         let x = DMatrix::from_row_slice(4, 2, &[1.0, 0.0, 1.0, 1.0, 1.0, 2.0, 1.0, 3.0]);
-        let s = weighted_ls(&x, &[1.0, 3.0, 5.0, 7.0], None).unwrap();
+        let s = weighted_ls(&x, &[1.0, 3.0, 5.0, 7.0], None, true).unwrap();
         assert!((s.beta[0] - 1.0).abs() < 1e-12 && (s.beta[1] - 2.0).abs() < 1e-12);
         for (h, e) in s.leverage.iter().zip([0.7, 0.3, 0.3, 0.7]) {
             assert!((h - e).abs() < 1e-12);
         }
         assert!((s.xtwx_inv[(1, 1)] - 0.2).abs() < 1e-12);
         let dup = DMatrix::from_row_slice(3, 2, &[1.0, 1.0, 1.0, 1.0, 1.0, 1.0]);
-        assert!(weighted_ls(&dup, &[1.0, 2.0, 3.0], None).is_err());
+        assert!(weighted_ls(&dup, &[1.0, 2.0, 3.0], None, true).is_err());
     }
 }

@@ -26,7 +26,7 @@ pub(crate) fn solve(
         return Err(singular("every RPM is zero".into()));
     }
     let x = DMatrix::from_fn(n, p, |i, j| (inp.rpm[i] / scale).powi(i32::from(powers[j])));
-    let ls = weighted_ls(&x, inp.thrust_n, weights).map_err(|e| {
+    let ls = weighted_ls(&x, inp.thrust_n, weights, true).map_err(|e| {
         singular(format!(
             "the design is rank deficient (condition number {:.3e}); too few distinct RPM values?",
             e.condition

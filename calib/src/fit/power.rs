@@ -15,21 +15,23 @@ use crate::linalg::weighted_ls;
 
 const MAX_ITER: usize = 200;
 
-fn model(u: f64, a: f64, m: f64) -> (f64, f64, f64) {
-    if u <= 0.0 {
-        (0.0, 0.0, 0.0)
-    } else {
-        let um = u.powf(m);
-        (a * um, um, a * um * u.ln())
+/// Value and derivatives at one point, from ln u (`None` for u = 0, a stopped fan).
+fn model(ln_u: Option<f64>, a: f64, m: f64) -> (f64, f64, f64) {
+    match ln_u {
+        None => (0.0, 0.0, 0.0),
+        Some(l) => {
+            let um = (m * l).exp();
+            (a * um, um, a * um * l)
+        }
     }
 }
 
-fn cost(u: &[f64], y: &[f64], w: Option<&[f64]>, a: f64, m: f64) -> f64 {
-    u.iter()
+fn cost(ln_u: &[Option<f64>], y: &[f64], w: Option<&[f64]>, a: f64, m: f64) -> f64 {
+    ln_u.iter()
         .zip(y)
         .enumerate()
-        .map(|(i, (&ui, &yi))| {
-            let r = yi - model(ui, a, m).0;
+        .map(|(i, (&l, &yi))| {
+            let r = yi - model(l, a, m).0;
             w.map_or(1.0, |w| w[i]) * r * r
         })
         .sum()
@@ -47,6 +49,7 @@ pub(crate) fn solve(inp: &FitInput<'_>, weights: Option<&[f64]>) -> Result<RawFi
         return Err(singular("every RPM is zero".into()));
     }
     let u: Vec<f64> = inp.rpm.iter().map(|r| r / scale).collect();
+    let ln_u: Vec<Option<f64>> = u.iter().map(|&v| (v > 0.0).then(|| v.ln())).collect();
     let y = inp.thrust_n;
     // Log–log start.
     let pos: Vec<usize> = (0..n).filter(|&i| u[i] > 0.0 && y[i] > 0.0).collect();
@@ -56,11 +59,11 @@ pub(crate) fn solve(inp: &FitInput<'_>, weights: Option<&[f64]>) -> Result<RawFi
         |i, j| if j == 0 { 1.0 } else { u[pos[i]].ln() },
     );
     let yl: Vec<f64> = pos.iter().map(|&i| y[i].ln()).collect();
-    let start = weighted_ls(&xl, &yl, None).map_err(|_| {
+    let start = weighted_ls(&xl, &yl, None, false).map_err(|_| {
         singular("the log-log start needs at least two distinct RPM with positive thrust".into())
     })?;
     let (mut a, mut m) = (start.beta[0].exp(), start.beta[1]);
-    let mut c0 = cost(&u, y, weights, a, m);
+    let mut c0 = cost(&ln_u, y, weights, a, m);
     let mut lambda = 1e-3;
     let sw = |i: usize| weights.map_or(1.0, |w| w[i]).sqrt();
     for _ in 0..MAX_ITER {
@@ -69,7 +72,7 @@ pub(crate) fn solve(inp: &FitInput<'_>, weights: Option<&[f64]>) -> Result<RawFi
         let mut rhs = vec![0.0; n + 2];
         let mut d2 = [0.0; 2];
         for i in 0..n {
-            let (f, da, dm) = model(u[i], a, m);
+            let (f, da, dm) = model(ln_u[i], a, m);
             let s = sw(i);
             jac[(i, 0)] = s * da;
             jac[(i, 1)] = s * dm;
@@ -84,10 +87,10 @@ pub(crate) fn solve(inp: &FitInput<'_>, weights: Option<&[f64]>) -> Result<RawFi
             jac[(n, 1)] = 0.0;
             jac[(n + 1, 0)] = 0.0;
             jac[(n + 1, 1)] = (lambda * d2[1]).sqrt();
-            let step = weighted_ls(&jac, &rhs, None)
+            let step = weighted_ls(&jac, &rhs, None, false)
                 .map_err(|_| singular("the Jacobian is rank deficient".into()))?;
             let (na, nm) = (a + step.beta[0], m + step.beta[1]);
-            let c1 = cost(&u, y, weights, na, nm);
+            let c1 = cost(&ln_u, y, weights, na, nm);
             step_small = step.beta[0].abs() <= 1e-13 * a.abs().max(1e-300)
                 && step.beta[1].abs() <= 1e-13 * m.abs().max(1.0);
             if c1.is_finite() && c1 <= c0 {
@@ -115,12 +118,12 @@ pub(crate) fn solve(inp: &FitInput<'_>, weights: Option<&[f64]>) -> Result<RawFi
     let mut jac = DMatrix::zeros(n, 2);
     let mut fitted = vec![0.0; n];
     for i in 0..n {
-        let (f, da, dm) = model(u[i], a, m);
+        let (f, da, dm) = model(ln_u[i], a, m);
         jac[(i, 0)] = da;
         jac[(i, 1)] = dm;
         fitted[i] = f;
     }
-    let fin = weighted_ls(&jac, y, weights)
+    let fin = weighted_ls(&jac, y, weights, true)
         .map_err(|_| singular("the Jacobian at the optimum is rank deficient".into()))?;
     let sm = scale.powf(-m);
     let c = a * sm;

@@ -11,7 +11,7 @@ use calib::fit::{Fit, FitInput};
 use calib::fixed::{FixedLaw, parse_law};
 use calib::select::compare;
 use calib::units::{ForceUnit, SpeedUnit};
-use calib::{FitOptions, ModelKind, ReadOptions, RigData, read_rig_file, report};
+use calib::{FitOptions, ModelKind, ReadOptions, RigData, correction, read_rig_file, report};
 use wigbench::plot::{Band, Figure, PALETTE, Panel, Series, Shade, Style};
 
 /// Flags of `wigbench calib`.
@@ -91,6 +91,67 @@ struct ApplyArgs {
     /// One JSON object per RPM (JSON lines).
     #[arg(long)]
     json: bool,
+    /// Air density during the calibration, kg/m³ (or --cal-air).
+    #[arg(long)]
+    rho_cal: Option<f64>,
+    /// Air density on the test day, kg/m³ (or --test-air).
+    #[arg(long)]
+    rho_test: Option<f64>,
+    /// Calibration air as PRESSURE_PA,TEMPERATURE_K (ρ = p/(287.05·T)).
+    #[arg(long, value_delimiter = ',')]
+    cal_air: Vec<f64>,
+    /// Test-day air as PRESSURE_PA,TEMPERATURE_K.
+    #[arg(long, value_delimiter = ',')]
+    test_air: Vec<f64>,
+    /// Forward speed V0, m/s, for the ducted-fan correction (needs --exit-area-m2).
+    #[arg(long)]
+    speed_mps: Option<f64>,
+    /// Fan exit area A_e, m², for the forward-speed correction.
+    #[arg(long)]
+    exit_area_m2: Option<f64>,
+}
+
+/// Densities and forward-speed settings of `calib apply`.
+struct Corrections {
+    rho: Option<(f64, f64)>,
+    speed: Option<(f64, f64, f64)>,
+}
+
+fn density(flag: &str, rho: Option<f64>, air: &[f64]) -> anyhow::Result<Option<f64>> {
+    match (rho, air) {
+        (Some(_), [_, ..]) => bail!("give --rho-{flag} or --{flag}-air, not both"),
+        (Some(r), []) if r.is_finite() && r > 0.0 => Ok(Some(r)),
+        (Some(r), []) => bail!("--rho-{flag}: {r} is not a positive density"),
+        (None, []) => Ok(None),
+        (None, [p, t]) => Ok(Some(correction::air_density(*p, *t).with_context(
+            || format!("--{flag}-air: need a positive pressure (Pa) and temperature (K)"),
+        )?)),
+        (None, _) => bail!("--{flag}-air needs PRESSURE_PA,TEMPERATURE_K"),
+    }
+}
+
+impl Corrections {
+    fn from_args(a: &ApplyArgs) -> anyhow::Result<Corrections> {
+        let cal = density("cal", a.rho_cal, &a.cal_air)?;
+        let test = density("test", a.rho_test, &a.test_air)?;
+        let rho = match (cal, test) {
+            (Some(c), Some(t)) => Some((c, t)),
+            (None, None) => None,
+            _ => {
+                bail!("the density correction needs both the calibration and the test-day density")
+            }
+        };
+        let speed = match (a.speed_mps, a.exit_area_m2) {
+            (None, None) => None,
+            (Some(v), Some(area)) => {
+                let rho_test = test
+                    .context("--speed-mps needs the test-day density (--rho-test or --test-air)")?;
+                Some((v, area, rho_test))
+            }
+            _ => bail!("the forward-speed correction needs both --speed-mps and --exit-area-m2"),
+        };
+        Ok(Corrections { rho, speed })
+    }
 }
 
 /// Run `wigbench calib`.
@@ -404,6 +465,7 @@ fn fit_figure(fit: &Fit, data: &RigData, laws: &[FixedLaw]) -> Figure {
 
 fn apply(a: ApplyArgs) -> anyhow::Result<()> {
     let cal = CalibFile::load(&a.calibration)?;
+    let corr = Corrections::from_args(&a)?;
     if !a.json {
         println!(
             "{:>10} {:>12} {:>12} {:>12} {:>10}  flags",
@@ -418,8 +480,19 @@ fn apply(a: ApplyArgs) -> anyhow::Result<()> {
             Some(h) => (Some(t.thrust_n - h), Some(t.thrust_n + h)),
             None => (None, None),
         };
+        // Density scales thrust and its interval alike; the forward-speed ratio applies to the
+        // density-corrected static thrust (no interval: the momentum model adds its own error).
+        let ratio = corr.rho.map(|(c, t)| t / c);
+        let t_rho = ratio.map(|r| t.thrust_n * r);
+        let t_speed = match corr.speed {
+            Some((v, area, rho)) => Some(
+                correction::thrust_at_forward_speed(t_rho.unwrap_or(t.thrust_n), v, rho, area)
+                    .context("--speed-mps/--exit-area-m2: need a speed >= 0 and an area > 0")?,
+            ),
+            None => None,
+        };
         if a.json {
-            let v = serde_json::json!({
+            let mut v = serde_json::json!({
                 "rpm": rpm,
                 "thrust_n": t.thrust_n,
                 "pi_low_n": lo,
@@ -427,6 +500,15 @@ fn apply(a: ApplyArgs) -> anyhow::Result<()> {
                 "extrapolated": t.flags.extrapolated,
                 "clamped_to_zero": t.flags.clamped_to_zero,
             });
+            if let Some(r) = ratio {
+                v["density_ratio"] = r.into();
+                v["thrust_density_corrected_n"] = (t.thrust_n * r).into();
+                v["pi_low_density_corrected_n"] = lo.map(|x| x * r).into();
+                v["pi_high_density_corrected_n"] = hi.map(|x| x * r).into();
+            }
+            if let Some(ts) = t_speed {
+                v["thrust_at_speed_n"] = ts.into();
+            }
             println!("{v}");
         } else {
             let f = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.5}"));
@@ -448,6 +530,19 @@ fn apply(a: ApplyArgs) -> anyhow::Result<()> {
                 firmware_core::units::n_to_kgf(t.thrust_n),
                 flags.join(", ")
             );
+            if let Some(r) = ratio {
+                println!(
+                    "{:>10}   density-corrected (ρ_test/ρ_cal = {r:.5}): {:.5} N",
+                    "",
+                    t.thrust_n * r
+                );
+            }
+            if let Some(ts) = t_speed {
+                println!(
+                    "{:>10}   at forward speed (ducted fan, momentum theory): {ts:.5} N",
+                    ""
+                );
+            }
         }
     }
     Ok(())
