@@ -25,7 +25,7 @@ fn reps() -> usize {
 const TARGET: Duration = Duration::from_millis(50);
 
 fn data() -> (Vec<f64>, Vec<f64>, Vec<u64>) {
-    let mut state: u64 = 0x2011_5a9u64;
+    let mut state: u64 = 0x0201_15a9_u64;
     let mut uniform = || {
         state = state
             .wrapping_mul(6_364_136_223_846_793_005)
