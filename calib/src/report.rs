@@ -444,7 +444,7 @@ pub fn text(r: &FitReport<'_>, fit: &Fit, data: &RigData) -> String {
             p.leverage,
             p.studentized_external,
             p.cooks_d,
-            p.flags.join("; ")
+            p.flags.names().join("; ")
         );
     }
     if !show {

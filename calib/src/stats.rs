@@ -66,7 +66,45 @@ pub struct PointDiag {
     /// Cook's distance.
     pub cooks_d: f64,
     /// Why the point is flagged (empty if not).
-    pub flags: Vec<&'static str>,
+    pub flags: PointFlags,
+}
+
+/// Reasons a point is flagged, as bits (serialised as a list of names).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct PointFlags(u8);
+
+impl PointFlags {
+    /// Leverage above 2p/n.
+    pub const HIGH_LEVERAGE: PointFlags = PointFlags(1);
+    /// Cook's distance above 4/n.
+    pub const INFLUENTIAL: PointFlags = PointFlags(2);
+    /// |externally studentised residual| above 2.
+    pub const OUTLIER: PointFlags = PointFlags(4);
+    const NAMES: [&'static str; 3] = ["leverage > 2p/n", "Cook's D > 4/n", "|studentised| > 2"];
+
+    /// No flag set.
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    /// Whether `f` is set.
+    pub fn contains(self, f: PointFlags) -> bool {
+        self.0 & f.0 == f.0
+    }
+
+    /// Names of the set flags.
+    pub fn names(self) -> Vec<&'static str> {
+        (0..3)
+            .filter(|i| self.0 & (1 << i) != 0)
+            .map(|i| PointFlags::NAMES[i])
+            .collect()
+    }
+}
+
+impl Serialize for PointFlags {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.names())
+    }
 }
 
 /// Inputs of [`compute`].
@@ -95,7 +133,7 @@ pub(crate) fn compute(inp: &StatInput<'_>) -> (FitStats, Vec<PointDiag>) {
     let dof = nf - pf;
     let s2 = sse / dof;
     let s = s2.sqrt();
-    let sum_log_w: f64 = (0..n).map(|i| w(i).ln()).sum();
+    let sum_log_w: f64 = inp.weights.map_or(0.0, |w| w.iter().map(|v| v.ln()).sum());
     let llf =
         -nf / 2.0 * ((2.0 * std::f64::consts::PI).ln() + (sse / nf).ln() + 1.0) + 0.5 * sum_log_w;
     let aic = -2.0 * llf + 2.0 * pf;
@@ -119,16 +157,11 @@ pub(crate) fn compute(inp: &StatInput<'_>) -> (FitStats, Vec<PointDiag>) {
             let s_i2 = (dof * s2 - we[i] * we[i] / (1.0 - h)) / (dof - 1.0);
             let t = we[i] / (s_i2.sqrt() * (1.0 - h).sqrt());
             let d = r * r * h / (pf * (1.0 - h));
-            let mut flags = Vec::new();
-            if h > lev_limit {
-                flags.push("leverage > 2p/n");
-            }
-            if d > cook_limit {
-                flags.push("Cook's D > 4/n");
-            }
-            if t.abs() > 2.0 {
-                flags.push("|studentised| > 2");
-            }
+            let flags = PointFlags(
+                u8::from(h > lev_limit) * PointFlags::HIGH_LEVERAGE.0
+                    + u8::from(d > cook_limit) * PointFlags::INFLUENTIAL.0
+                    + u8::from(t.abs() > 2.0) * PointFlags::OUTLIER.0,
+            );
             PointDiag {
                 line: inp.lines[i],
                 rpm: inp.rpm[i],
@@ -160,4 +193,20 @@ pub(crate) fn compute(inp: &StatInput<'_>) -> (FitStats, Vec<PointDiag>) {
         },
         points,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn flags_serialise_as_names() {
+        let f = PointFlags(PointFlags::HIGH_LEVERAGE.0 | PointFlags::OUTLIER.0);
+        assert!(f.contains(PointFlags::OUTLIER) && !f.contains(PointFlags::INFLUENTIAL));
+        assert_eq!(
+            serde_json::to_string(&f).unwrap(),
+            r#"["leverage > 2p/n","|studentised| > 2"]"#
+        );
+        assert!(PointFlags::default().is_empty());
+    }
 }
