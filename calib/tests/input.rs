@@ -184,3 +184,47 @@ fn weighting_needs_standard_errors() {
         "{e}"
     );
 }
+
+#[test]
+fn uiuc_static_ct_file_to_thrust() {
+    // CONSTRUCTED file in the UIUC static layout (`RPM CT CP`, whitespace separated).
+    // T = CT·ρ·n²·D⁴: first row 2007 RPM, CT 0.1102, ρ = 1.225, D = 0.2286 m.
+    use calib::input::uiuc::UiucConditions;
+    let c = UiucConditions {
+        diameter_m: 0.2286,
+        rho_kg_m3: 1.225,
+    };
+    let opts = ReadOptions {
+        uiuc: Some(c),
+        ..ReadOptions::default()
+    };
+    let d = read_rig_file(&data("uiuc_static_constructed.txt"), &opts).unwrap();
+    assert_eq!(d.meta.format, InputFormat::UiucStatic);
+    assert_eq!(d.points.len(), 9);
+    let n = 2007.0 / 60.0;
+    assert!((d.points[0].thrust_n - 0.1102 * 1.225 * n * n * 0.2286_f64.powi(4)).abs() < 1e-12);
+    assert_eq!(d.points[0].line, 2);
+    let e = read_rig_file(
+        &data("uiuc_static_constructed.txt"),
+        &ReadOptions::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("--prop-diameter-m"), "{e}");
+    let e = read_rig_bytes(
+        Path::new("u.txt"),
+        b"J CT CP eta\n0.1 0.1 0.05 0.2\n",
+        &opts,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("wind-tunnel"), "{e}");
+    let e = read_rig_bytes(
+        Path::new("u.txt"),
+        b"RPM CT CP\n2000 0.11 0.04\n3000 x 0.04\n",
+        &opts,
+    )
+    .unwrap_err()
+    .to_string();
+    assert_eq!(e, "u.txt:3: column `CT`: `x` is not a number");
+}

@@ -19,6 +19,7 @@
 
 mod columns;
 mod steps;
+pub mod uiuc;
 
 use std::path::{Path, PathBuf};
 
@@ -39,6 +40,8 @@ pub enum InputFormat {
     TytoLog,
     /// Tyto database export (all fields quoted).
     TytoDatabase,
+    /// UIUC propeller static file (`RPM CT CP`), thrust from C_T·ρ·n²·D⁴.
+    UiucStatic,
 }
 
 impl InputFormat {
@@ -48,6 +51,7 @@ impl InputFormat {
             InputFormat::PlainCsv => "plain CSV",
             InputFormat::TytoLog => "Tyto/RCbenchmark log",
             InputFormat::TytoDatabase => "Tyto database export",
+            InputFormat::UiucStatic => "UIUC propeller static file",
         }
     }
 }
@@ -69,6 +73,8 @@ pub struct ReadOptions {
     pub no_averaging: bool,
     /// Multiply thrust by −1 (stands that log pull as negative).
     pub negate_thrust: bool,
+    /// Propeller diameter and air density for UIUC C_T files.
+    pub uiuc: Option<uiuc::UiucConditions>,
 }
 
 /// One fitted point: a raw row or the mean of one throttle step.
@@ -208,6 +214,9 @@ pub fn read_rig_bytes(
             what: "no header line".into(),
         });
     }
+    if let Some(kind) = uiuc::kind_of_header(first_line) {
+        return read_uiuc(path, body, kind, sha256, opts);
+    }
     let format = if first_line.trim_start().starts_with('"') {
         InputFormat::TytoDatabase
     } else if first_line.trim_end().ends_with(',') || first_line.contains("ESC signal") {
@@ -256,6 +265,72 @@ pub fn read_rig_bytes(
             rows: table.rows.len(),
             skipped,
             negated: opts.negate_thrust,
+        },
+    };
+    steps::check_monotonic(&data)?;
+    Ok(data)
+}
+
+fn read_uiuc(
+    path: &Path,
+    body: &[u8],
+    kind: uiuc::UiucKind,
+    sha256: String,
+    opts: &ReadOptions,
+) -> Result<RigData, CalibError> {
+    if kind == uiuc::UiucKind::WindTunnel {
+        return Err(CalibError::Usage(format!(
+            "{}: a UIUC wind-tunnel file (J CT CP eta) gives C_T at forward speed, not a static sweep; use the static file (RPM CT CP)",
+            path.display()
+        )));
+    }
+    let Some(c) = opts.uiuc.filter(|c| {
+        c.diameter_m.is_finite()
+            && c.diameter_m > 0.0
+            && c.rho_kg_m3.is_finite()
+            && c.rho_kg_m3 > 0.0
+    }) else {
+        return Err(CalibError::Usage(format!(
+            "{}: a UIUC C_T file needs the propeller diameter and the air density (--prop-diameter-m, --rho) to give thrust",
+            path.display()
+        )));
+    };
+    let text = String::from_utf8_lossy(body);
+    let rows = uiuc::static_rows(path, &text)?;
+    if rows.is_empty() {
+        return Err(CalibError::Empty {
+            path: path.to_path_buf(),
+            what: "no usable data rows".into(),
+        });
+    }
+    let points = rows
+        .iter()
+        .map(|&(line, rpm, ct)| RigPoint {
+            rpm,
+            thrust_n: uiuc::thrust_from_ct(ct, rpm, &c),
+            samples: 1,
+            thrust_se_n: None,
+            line,
+        })
+        .collect();
+    let data = RigData {
+        points,
+        meta: InputMeta {
+            path: path.to_path_buf(),
+            format: InputFormat::UiucStatic,
+            sha256,
+            rpm_column: "RPM".into(),
+            thrust_column: format!(
+                "CT (T = CT·ρ·n²·D⁴, ρ = {} kg/m³, D = {} m)",
+                c.rho_kg_m3, c.diameter_m
+            ),
+            speed_unit: SpeedUnit::Rpm,
+            force_unit: ForceUnit::Newton,
+            step_column: None,
+            other_speed_columns: Vec::new(),
+            rows: rows.len(),
+            skipped: Vec::new(),
+            negated: false,
         },
     };
     steps::check_monotonic(&data)?;

@@ -61,6 +61,12 @@ struct FitArgs {
     /// Multiply thrust by −1 (stands that log pull as negative).
     #[arg(long)]
     negate_thrust: bool,
+    /// Propeller diameter, m (UIUC `RPM CT CP` files: T = CT·ρ·n²·D⁴).
+    #[arg(long)]
+    prop_diameter_m: Option<f64>,
+    /// Air density, kg/m³, for UIUC files.
+    #[arg(long)]
+    rho: Option<f64>,
     /// Write the calibration here (calib.toml).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -203,6 +209,14 @@ fn fit(a: FitArgs) -> anyhow::Result<()> {
         step_column: a.step_column.clone(),
         no_averaging: a.no_average,
         negate_thrust: a.negate_thrust,
+        uiuc: match (a.prop_diameter_m, a.rho) {
+            (Some(d), Some(r)) => Some(calib::input::uiuc::UiucConditions {
+                diameter_m: d,
+                rho_kg_m3: r,
+            }),
+            (None, None) => None,
+            _ => bail!("--prop-diameter-m and --rho go together (UIUC C_T files)"),
+        },
     };
     let data = match &a.rig {
         Some(p) => Some(read_rig_file(p, &opts)?),
