@@ -8,7 +8,9 @@
 //! * out of ground effect the lattice is built once at zero pitch and α is the freestream angle,
 //!   so a whole α sweep is one assembly, one LU and one multi-column solve (the wake legs then
 //!   run along the body x axis, as in AVL; against pitching the geometry this changes C_L by
-//!   < 0.1 % at α = 4°, see the tests);
+//!   < 0.2 % at α = 4°, see the tests; the Trefftz plane then drifts from the near field by
+//!   ~2 % at α = 8° because the wake is not along the freestream; set `oge_frozen_wake = false`
+//!   to pitch the lattice for every α instead);
 //! * in ground effect the attitude changes the geometry relative to the ground (the leading
 //!   edge rises by c sin α), so each (α, h) is its own lattice and LU; derivatives and extra
 //!   right-hand sides reuse it.
@@ -24,7 +26,7 @@ use firmware_core::aero::thesis;
 use firmware_core::aero::vec3::Vec3;
 use firmware_core::units::deg_to_rad;
 
-use crate::{Error, Lattice, Solver, Timings, near_field};
+use crate::{Error, Lattice, LuBackend, Solver, Timings, near_field};
 
 /// Which ground-effect model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -52,6 +54,12 @@ pub struct Aircraft {
     pub reynolds: f64,
     /// Core cut-off radius as a fraction of the root chord.
     pub core_over_c: f64,
+    /// Dense LU used.
+    pub lu: LuBackend,
+    /// Out of ground effect, sweep α by the freestream angle over one lattice at zero pitch
+    /// (wake legs frozen along the body x axis; one LU for the whole sweep). `false`: pitch the
+    /// lattice for every α, wake along the freestream (one LU per α).
+    pub oge_frozen_wake: bool,
 }
 
 impl Aircraft {
@@ -115,7 +123,7 @@ impl Aircraft {
         }
         let t0 = std::time::Instant::now();
         let lat = Lattice::build(&self.parts(), &self.attitude(alpha, h_over_c))?;
-        let mut s = Solver::new(lat, self.field(h_over_c.is_some()))?;
+        let mut s = Solver::new(lat, self.field(h_over_c.is_some()), self.lu)?;
         s.timings.assembly += t0.elapsed() - s.timings.assembly - s.timings.factorisation;
         Ok(s)
     }
@@ -164,14 +172,14 @@ impl Aircraft {
     ) -> Result<(Vec<Coefficients>, Timings), Error> {
         let mut tim = Timings::default();
         match h_over_c {
-            None => {
+            None if self.oge_frozen_wake => {
                 let s = self.solver(0.0, None)?;
                 tim.assembly += s.timings.assembly;
                 tim.factorisation += s.timings.factorisation;
                 let c = self.evaluate(&s, alphas, &mut tim)?;
                 Ok((c, tim))
             }
-            Some(_) => {
+            _ => {
                 let mut out = Vec::with_capacity(alphas.len());
                 for &a in alphas {
                     let s = self.solver(a, h_over_c)?;

@@ -250,6 +250,8 @@ impl Planform {
             moment_ref: Vec3::new(0.25 * self.chord, 0.0, 0.0),
             reynolds: self.reynolds,
             core_over_c: CORE_OVER_C,
+            lu: crate::LuBackend::Auto,
+            oge_frozen_wake: true,
         })
     }
 }
@@ -311,6 +313,8 @@ impl WingSection {
             ),
             reynolds: friction::reynolds(self.speed_mps, wing.mac(), friction::NU_AIR_15C),
             core_over_c: CORE_OVER_C,
+            lu: crate::LuBackend::Auto,
+            oge_frozen_wake: true,
         })
     }
 }

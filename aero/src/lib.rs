@@ -164,27 +164,58 @@ pub struct Timings {
     pub loads: Duration,
 }
 
+/// Which dense LU factorises the influence matrix.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LuBackend {
+    /// faer's blocked, SIMD, multi-threaded partial-pivoting LU.
+    Faer,
+    /// The plain row-pivoting LU of `firmware_core::aero::solve` (the benchmark baseline).
+    Plain,
+    /// Plain below [`AUTO_PLAIN_BELOW`] unknowns (where blocking does not pay, and which keeps
+    /// unoptimised test builds fast), faer above.
+    Auto,
+}
+
+/// Size below which [`LuBackend::Auto`] uses the plain LU.
+pub const AUTO_PLAIN_BELOW: usize = 400;
+
+enum Factors {
+    Faer(PartialPivLu<f64>),
+    Plain { lu: Vec<f64>, piv: Vec<usize> },
+}
+
 /// A factorised lattice: one LU per geometry and height, reused for every right-hand side.
 pub struct Solver {
     /// The lattice.
     pub lattice: Lattice,
     /// Ground image and core.
     pub field: Field,
-    lu: PartialPivLu<f64>,
+    lu: Factors,
     /// Time spent building it.
     pub timings: Timings,
 }
 
 impl Solver {
     /// Assemble and factorise.
-    pub fn new(lattice: Lattice, field: Field) -> Result<Solver, Error> {
+    pub fn new(lattice: Lattice, field: Field, backend: LuBackend) -> Result<Solver, Error> {
         let t0 = Instant::now();
-        let a = assemble(&lattice, &field)?;
+        let mut a = assemble(&lattice, &field)?;
         let t1 = Instant::now();
         let n = lattice.unknowns;
-        // `a` is row-major A, i.e. column-major Aᵀ: factorise Aᵀ and solve with its transpose
-        // (no copy into column order).
-        let lu = MatRef::from_column_major_slice(&a, n, n).partial_piv_lu();
+        let plain = match backend {
+            LuBackend::Faer => false,
+            LuBackend::Plain => true,
+            LuBackend::Auto => n < AUTO_PLAIN_BELOW,
+        };
+        let lu = if plain {
+            let mut piv = vec![0; n];
+            firmware_core::aero::solve::lu_factor(&mut a, n, &mut piv)?;
+            Factors::Plain { lu: a, piv }
+        } else {
+            // `a` is row-major A, i.e. column-major Aᵀ: factorise Aᵀ and solve with its
+            // transpose (no copy into column order).
+            Factors::Faer(MatRef::from_column_major_slice(&a, n, n).partial_piv_lu())
+        };
         let t2 = Instant::now();
         Ok(Solver {
             lattice,
@@ -203,13 +234,30 @@ impl Solver {
     pub fn solve(&self, deltas: &[f64]) -> Vec<Vec<f64>> {
         let n = self.lattice.unknowns;
         let panels: Vec<&Panel> = self.lattice.panels().collect();
-        let mut rhs = faer::Mat::<f64>::from_fn(n, deltas.len(), |i, j| {
-            -loads::freestream(deltas[j]).dot(panels[i].normal)
-        });
-        self.lu.solve_transpose_in_place(rhs.as_mut());
-        (0..deltas.len())
-            .map(|j| (0..n).map(|i| rhs[(i, j)]).collect())
-            .collect()
+        let rhs = |d: f64| -> Vec<f64> {
+            let v = loads::freestream(d);
+            panels.iter().map(|p| -v.dot(p.normal)).collect()
+        };
+        match &self.lu {
+            Factors::Faer(lu) => {
+                let mut m = faer::Mat::<f64>::from_fn(n, deltas.len(), |i, j| {
+                    -loads::freestream(deltas[j]).dot(panels[i].normal)
+                });
+                lu.solve_transpose_in_place(m.as_mut());
+                (0..deltas.len())
+                    .map(|j| (0..n).map(|i| m[(i, j)]).collect())
+                    .collect()
+            }
+            Factors::Plain { lu, piv } => deltas
+                .iter()
+                .map(|&d| {
+                    let mut b = rhs(d);
+                    // Sizes match by construction; an error cannot occur here.
+                    let _ = firmware_core::aero::solve::lu_solve(lu, n, piv, &mut b);
+                    b
+                })
+                .collect(),
+        }
     }
 }
 

@@ -310,9 +310,11 @@ pub fn run(
     Ok(out)
 }
 
+type Filter = Box<dyn Fn(&Point) -> bool>;
+
 /// Summary line: (label, n, model rel. RMS, thesis VLM rel. RMS).
 pub fn summary(points: &[Point]) -> Vec<(String, usize, f64, f64)> {
-    let mut groups: Vec<(String, Box<dyn Fn(&Point) -> bool>)> = Vec::new();
+    let mut groups: Vec<(String, Filter)> = Vec::new();
     for coef in ["CL", "CD"] {
         for (label, ep) in [("no endplate", false), ("endplate", true)] {
             groups.push((

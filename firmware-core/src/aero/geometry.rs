@@ -295,6 +295,10 @@ struct Builder<'a> {
 
 impl Builder<'_> {
     fn raw_s(&self, k: usize) -> f64 {
+        // Starboard stations are the exact mirror of the port ones (no round-off asymmetry).
+        if 2 * k > self.grid.spanwise {
+            return -self.raw_s(self.grid.spanwise - k);
+        }
         let n = self.grid.spanwise as f64;
         let t = k as f64 / n;
         match self.grid.span_spacing {

@@ -1,10 +1,329 @@
-//! `wigbench aero` (not implemented yet).
+//! `wigbench aero`: vortex-lattice lift, drag and moment of the wing in ground effect, and
+//! `wigbench aero validate` against the shipped experiments. Flag parsing and reporting only;
+//! the solver is the `aero` crate over `firmware_core::aero`.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::{Context, bail};
+use firmware_core::aero::loads::ForceSegments;
+
+use aero::config::{Planform, WingSection, parse_grid, parse_segments, parse_spacing};
+use aero::{Aircraft, Method};
+use wigbench::vehicle::Vehicle;
 
 /// Flags of `wigbench aero`.
 #[derive(clap::Args)]
-pub struct Args {}
+#[command(args_conflicts_with_subcommands = true)]
+pub struct Args {
+    #[command(subcommand)]
+    command: Option<Sub>,
+    // Boxed: keeps the CLI's `Command` enum small (clippy::large_enum_variant).
+    #[command(flatten)]
+    run: Box<RunArgs>,
+}
+
+#[derive(clap::Subcommand)]
+enum Sub {
+    /// Compare with Jung et al. (2008) and the UTM tunnel (testdata/thesis), print the errors.
+    Validate(ValidateArgs),
+}
+
+#[derive(clap::Args)]
+struct ValidateArgs {
+    /// Folder with the thesis CSVs.
+    #[arg(long, default_value = "testdata/thesis")]
+    data: PathBuf,
+    /// Lattice per wing, CHORDWISExSPANWISE.
+    #[arg(long, default_value = "8x16")]
+    grid: String,
+    /// Which bound segments carry force: all | spanwise.
+    #[arg(long, default_value = "all")]
+    force_segments: String,
+    /// image (default) or thesis.
+    #[arg(long, default_value = "image")]
+    method: String,
+    /// Print every point as JSON lines instead of the table.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(clap::Args)]
+struct RunArgs {
+    /// vehicle.toml with a [wing] section.
+    #[arg(long)]
+    vehicle: Option<PathBuf>,
+    /// Angles, degrees: START:STOP:STEP, a comma list, or one value.
+    #[arg(long, default_value = "0:10:2")]
+    alpha: String,
+    /// Trailing-edge height over root chord, comma list; `inf` is out of ground effect.
+    #[arg(long, default_value = "0.06,0.1,0.15,0.2,0.4,inf")]
+    h_over_c: String,
+    /// image (image lattice, default) or thesis (out-of-ground VLM times the thesis's σ).
+    #[arg(long, default_value = "image")]
+    method: String,
+    /// Lattice CHORDWISExSPANWISE (overrides the vehicle file).
+    #[arg(long)]
+    grid: Option<String>,
+    /// Write the table as CSV.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// One JSON object per case on stdout.
+    #[arg(long)]
+    json: bool,
+    /// Also print C_Lα, C_mα (per rad), C_Lh, C_mh (per h/c) per case.
+    #[arg(long)]
+    derivatives: bool,
+    /// Plain planform instead of a vehicle file: aspect ratio b²/S.
+    #[arg(long)]
+    aspect_ratio: Option<f64>,
+    /// Plain planform: root chord, m.
+    #[arg(long, default_value_t = 1.0)]
+    chord: f64,
+    /// Plain planform: taper ratio.
+    #[arg(long, default_value_t = 1.0)]
+    taper: f64,
+    /// Plain planform: NACA 4-digit section (0000 flat plate, 6409, ...).
+    #[arg(long, default_value = "0000")]
+    camber: String,
+    /// Plain planform: endplate height below the tips / chord.
+    #[arg(long, default_value_t = 0.0)]
+    endplate_he_over_c: f64,
+    /// Plain planform: spanwise spacing, cosine | uniform.
+    #[arg(long, default_value = "cosine")]
+    spacing: String,
+    /// Plain planform: Reynolds number for the profile drag.
+    #[arg(long, default_value_t = 2.5e5)]
+    reynolds: f64,
+    /// Plain planform: which bound segments carry force, all | spanwise.
+    #[arg(long, default_value = "all")]
+    force_segments: String,
+}
 
 /// Run `wigbench aero`.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("wigbench aero is not implemented yet")
+pub fn run(args: Args) -> anyhow::Result<()> {
+    match args.command {
+        Some(Sub::Validate(v)) => validate(v),
+        None => sweep(*args.run),
+    }
+}
+
+fn method(s: &str) -> anyhow::Result<Method> {
+    match s {
+        "image" => Ok(Method::Image),
+        "thesis" => Ok(Method::Thesis),
+        _ => bail!("--method '{s}': expected image or thesis"),
+    }
+}
+
+fn parse_alpha(s: &str) -> anyhow::Result<Vec<f64>> {
+    let num = |t: &str| -> anyhow::Result<f64> {
+        let v: f64 = t
+            .trim()
+            .parse()
+            .with_context(|| format!("--alpha '{s}': '{t}' is not a number"))?;
+        if !v.is_finite() || v.abs() > 30.0 {
+            bail!("--alpha '{s}': {v} is outside -30..30 degrees");
+        }
+        Ok(v)
+    };
+    let parts: Vec<&str> = s.split(':').collect();
+    if parts.len() == 3 {
+        let (a, b, st) = (num(parts[0])?, num(parts[1])?, num(parts[2])?);
+        if st <= 0.0 || b < a {
+            bail!("--alpha '{s}': expected START:STOP:STEP with STEP > 0 and STOP >= START");
+        }
+        let n = ((b - a) / st + 1e-9).floor() as usize;
+        return Ok((0..=n).map(|i| a + st * i as f64).collect());
+    }
+    s.split(',').map(num).collect()
+}
+
+fn parse_heights(s: &str) -> anyhow::Result<Vec<Option<f64>>> {
+    s.split(',')
+        .map(|t| {
+            let t = t.trim();
+            if t.eq_ignore_ascii_case("inf") {
+                return Ok(None);
+            }
+            let v: f64 = t
+                .parse()
+                .with_context(|| format!("--h-over-c '{s}': '{t}' is not a number or inf"))?;
+            if !(v.is_finite() && v > 0.0) {
+                bail!("--h-over-c '{s}': {v} must be positive");
+            }
+            Ok(Some(v))
+        })
+        .collect()
+}
+
+fn aircraft(a: &RunArgs) -> anyhow::Result<Aircraft> {
+    let grid = a.grid.as_deref().map(parse_grid).transpose()?;
+    if let Some(path) = &a.vehicle {
+        if a.aspect_ratio.is_some() {
+            bail!("give either --vehicle or --aspect-ratio, not both");
+        }
+        let v = Vehicle::load(path)?;
+        let w: WingSection = v
+            .section("wing")?
+            .with_context(|| format!("{}: no [wing] section", path.display()))?;
+        return w
+            .aircraft(grid)
+            .map_err(|e| v.section_error("wing", &e.to_string()).into());
+    }
+    let Some(ar) = a.aspect_ratio else {
+        bail!("give --vehicle FILE or a plain planform with --aspect-ratio");
+    };
+    Ok(Planform {
+        aspect_ratio: ar,
+        chord: a.chord,
+        taper: a.taper,
+        naca: a.camber.clone(),
+        endplate_he_over_c: a.endplate_he_over_c,
+        grid: grid.unwrap_or((12, 24)),
+        spacing: parse_spacing(&a.spacing)?,
+        reynolds: a.reynolds,
+        force_segments: parse_segments(&a.force_segments)?,
+    }
+    .aircraft()?)
+}
+
+fn sweep(a: RunArgs) -> anyhow::Result<()> {
+    let ac = aircraft(&a)?;
+    let m = method(&a.method)?;
+    let alphas = parse_alpha(&a.alpha)?;
+    let heights = parse_heights(&a.h_over_c)?;
+    let (rows, tim) = ac.sweep(&alphas, &heights, m)?;
+    let mut out = std::io::stdout().lock();
+    if let Some(p) = &a.csv {
+        let mut w = csv::Writer::from_path(p).with_context(|| format!("{}", p.display()))?;
+        for r in &rows {
+            w.serialize(r)?;
+        }
+        w.flush()?;
+    }
+    if a.json {
+        for r in &rows {
+            writeln!(out, "{}", serde_json::to_string(r)?)?;
+        }
+    } else {
+        writeln!(
+            out,
+            "# method {}, {} unknowns, S = {:.4} m2, c_ref = {:.4} m, Re = {:.3e}, CD0 = {:.5}",
+            a.method,
+            rows.first().map_or(0, |r| r.unknowns),
+            ac.area(),
+            ac.chord(),
+            ac.reynolds,
+            ac.cd0()
+        )?;
+        writeln!(
+            out,
+            "{:>9} {:>8} {:>9} {:>9} {:>11} {:>9} {:>9} {:>8}",
+            "alpha_deg", "h_over_c", "CL", "CDi", "CDi_trefftz", "CD", "Cm", "L/D"
+        )?;
+        for r in &rows {
+            let h = r.h_over_c.map_or("inf".to_string(), |h| format!("{h}"));
+            writeln!(
+                out,
+                "{:>9.2} {:>8} {:>9.5} {:>9.6} {:>11.6} {:>9.6} {:>9.5} {:>8.2}",
+                r.alpha_deg, h, r.cl, r.cdi, r.cdi_trefftz, r.cd, r.cm, r.l_over_d
+            )?;
+        }
+        writeln!(
+            out,
+            "# time: assembly {:.3} s, factorisation {:.3} s, solves {:.3} s, loads {:.3} s",
+            tim.assembly.as_secs_f64(),
+            tim.factorisation.as_secs_f64(),
+            tim.solves.as_secs_f64(),
+            tim.loads.as_secs_f64()
+        )?;
+    }
+    if a.derivatives {
+        for &h in &heights {
+            for &al in &alphas {
+                let d = ac.derivatives(al, h)?;
+                if a.json {
+                    let v = serde_json::json!({"alpha_deg": al, "h_over_c": h, "derivatives": d});
+                    writeln!(out, "{v}")?;
+                } else {
+                    writeln!(
+                        out,
+                        "derivatives alpha_deg {al} h_over_c {}: CL_alpha {:.4}/rad Cm_alpha {:.4}/rad CL_h {:.4} Cm_h {:.4}",
+                        h.map_or("inf".to_string(), |h| h.to_string()),
+                        d.cl_alpha,
+                        d.cm_alpha,
+                        d.cl_h,
+                        d.cm_h
+                    )?;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn validate(v: ValidateArgs) -> anyhow::Result<()> {
+    let grid = parse_grid(&v.grid)?;
+    let segs: ForceSegments = parse_segments(&v.force_segments)?;
+    let pts = aero::validate::run(&v.data, grid, segs, method(&v.method)?)?;
+    let mut out = std::io::stdout().lock();
+    if v.json {
+        for p in &pts {
+            writeln!(out, "{}", serde_json::to_string(p)?)?;
+        }
+        return Ok(());
+    }
+    writeln!(
+        out,
+        "# wigbench aero validate: method {}, grid {}, force on {} bound segments, Re {:.1e} (assumed)",
+        v.method,
+        v.grid,
+        v.force_segments,
+        aero::validate::RE_ASSUMED
+    )?;
+    writeln!(
+        out,
+        "{:>8} {:>4} {:>5} {:>5} {:>5} {:>9} {:>10} {:>9} {:>8} {:>10}",
+        "table",
+        "coef",
+        "AR",
+        "h/c",
+        "he/c",
+        "alpha_deg",
+        "experiment",
+        "model",
+        "err_%",
+        "thesis_vlm"
+    )?;
+    for p in &pts {
+        writeln!(
+            out,
+            "{:>8} {:>4} {:>5} {:>5} {:>5} {:>9} {:>10.5} {:>9.5} {:>+8.1} {:>10}",
+            p.table,
+            p.coefficient,
+            p.aspect_ratio,
+            p.h_over_c,
+            p.endplate_he_over_c,
+            p.alpha_deg,
+            p.experiment,
+            p.model,
+            100.0 * (p.model / p.experiment - 1.0),
+            p.thesis_vlm.map_or("-".into(), |t| format!("{t:.5}"))
+        )?;
+    }
+    writeln!(
+        out,
+        "\n{:<36} {:>4} {:>14} {:>16}",
+        "relative RMS error", "n", "wigbench", "thesis VLM"
+    )?;
+    for (label, n, m, t) in aero::validate::summary(&pts) {
+        let t = if t.is_nan() {
+            "-".to_string()
+        } else {
+            format!("{:.1} %", 100.0 * t)
+        };
+        writeln!(out, "{label:<36} {n:>4} {:>12.1} % {t:>16}", 100.0 * m)?;
+    }
+    Ok(())
 }
