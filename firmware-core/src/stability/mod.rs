@@ -15,6 +15,7 @@
 //! Units: SI (rad, s, rad/s). No panics on input; capacity problems come back as values.
 
 pub mod complex;
+pub mod laurent;
 pub mod margin;
 pub mod matrix;
 pub mod model;

@@ -7,12 +7,16 @@
 //! * **roots at the origin**: trailing zero coefficients are factored out first (`s^k`); they
 //!   are jω roots (repeated when `k ≥ 2`).
 //! * **zero first element** (row not all zero): replaced by `ε·max|row|` and the table is
-//!   finished; this is repeated for ε = 1e-3, 1e-6, 1e-9 and the first-column sign pattern of
-//!   the last two must agree (the limit ε → 0⁺). The ε method can hide jω roots (the zero row
-//!   they would cause is perturbed away), so whenever ε was needed the factor
-//!   `g = gcd(even part, odd part)` (the roots that come in pairs `z, −z`, jω roots among
-//!   them) is split off and counted by its own table (a zero row at once) and that of `p/g`;
-//!   and the counts are cross-checked against the roots.
+//!   finished with every entry a truncated Laurent series in ε ([`super::laurent`]); the
+//!   first-column signs are those of the leading terms, i.e. the exact limit ε → 0⁺. The ε
+//!   method can hide jω roots (the zero row they would cause is perturbed away) and, with
+//!   several ε substitutions, miscount (s⁹ + s⁷ − s² − 2: 3 sign changes, 5 RHP roots). So
+//!   whenever ε was needed the counts come from the regular table (no ε; zero rows are
+//!   exact) of a polynomial with the same RHP and jω roots: the reversed polynomial
+//!   `sⁿ·p(1/s)` (Nise §6.3) or `p·(s + a)` for a = 1, 2, 0.5, 3; if all of those need ε too,
+//!   the factor `g = gcd(even part, odd part)` (roots in pairs `z, −z`, jω roots among them)
+//!   is split off and counted by its own table and that of `p/g`. The ε table is still
+//!   shown, and every count is cross-checked against the roots.
 //! * **zero row** at `s^k`: the row above is the auxiliary polynomial `A(s)` (a factor of the
 //!   characteristic polynomial, roots symmetric about the origin); its derivative replaces the
 //!   zero row. Sign changes from the auxiliary row down are RHP roots of `A`, so
@@ -21,20 +25,20 @@
 //!   polynomial are repeated jω roots (unstable: the response grows like `t·sin ωt`).
 //!
 //! An element counts as zero when the cross-product that produced it cancels to within
-//! [`ZERO_TOL`] of its terms. `stable` is true only with no RHP and no jω roots, by both the
-//! table and the roots. No panics; capacity is fixed by [`MAX_DEGREE`].
+//! [`super::laurent::CANCEL_TOL`] of its terms. `stable` is true only with no RHP and no jω
+//! roots, by both the table and the roots. No panics; capacity is fixed by [`MAX_DEGREE`].
 
 use heapless::Vec;
 
+use super::laurent::Laurent;
 use super::poly::{MAX_DEGREE, Poly};
 use super::roots::{RootError, Roots, roots};
 
 /// Columns of the table (`MAX_DEGREE / 2 + 1`).
 pub const MAX_COLS: usize = MAX_DEGREE / 2 + 1;
-/// Relative cancellation under which a computed element is taken as exactly zero.
-pub const ZERO_TOL: f64 = 1e-10;
-/// The ε values tried, relative to the largest entry of the row (limit ε → 0⁺).
-pub const EPSILONS: [f64; 3] = [1e-3, 1e-6, 1e-9];
+/// The numerical ε at which ε entries are shown in [`Routh::rows`] (the signs come from the
+/// symbolic limit ε → 0⁺, not from this value).
+pub const EPS_DISPLAY: f64 = 1e-9;
 /// Relative tolerance of the Euclid remainders in `gcd(even part, odd part)`.
 pub const GCD_TOL: f64 = 1e-9;
 
@@ -67,8 +71,17 @@ pub enum SpecialCase {
         /// jω-axis roots according to the root finder.
         jw_from_roots: usize,
     },
-    /// The ε sign pattern changed between the two smallest ε (limit not reached).
-    EpsilonInconclusive,
+    /// The ε method was needed, so the counts were taken from the regular table (no ε) of
+    /// a polynomial with the same RHP and jω roots: the reversed polynomial `sⁿ·p(1/s)`
+    /// (roots `1/z`, Nise §6.3) or `p(s)·(s + a)`, `a > 0` (one more LHP root).
+    Alternative {
+        /// `0` for the reversed polynomial, else the `a` of `(s + a)`.
+        times_s_plus: f64,
+        /// RHP roots from that table.
+        rhp_roots: usize,
+        /// jω roots from that table.
+        jw_roots: usize,
+    },
     /// The ε method was needed and the polynomial has a factor `g(s)` whose roots come in
     /// pairs `z, −z` (jω roots among them), `g = gcd(even part, odd part)`. The ε table can
     /// hide such roots, so the counts come from the tables of `g` and of `p/g` instead.
@@ -90,8 +103,8 @@ impl SpecialCase {
             SpecialCase::ZeroFirstElement { .. } => "zero_first_element",
             SpecialCase::ZeroRow { .. } => "zero_row",
             SpecialCase::RootsDisagree { .. } => "roots_disagree",
-            SpecialCase::EpsilonInconclusive => "epsilon_inconclusive",
             SpecialCase::SymmetricFactor { .. } => "symmetric_factor",
+            SpecialCase::Alternative { .. } => "alternative_polynomial",
         }
     }
 }
@@ -119,10 +132,12 @@ impl core::fmt::Display for RouthError {
 pub struct Routh {
     poly: Poly,
     rows: [[f64; MAX_COLS]; MAX_DEGREE + 1],
+    leading: [(f64, i32); MAX_DEGREE + 1],
     n_rows: usize,
     epsilon: Option<f64>,
     special: Vec<SpecialCase, 16>,
     sign_changes: usize,
+    counts_from_roots: bool,
     rhp_table: usize,
     jw_table: usize,
     repeated_jw: bool,
@@ -131,9 +146,9 @@ pub struct Routh {
     jw_from_roots: usize,
 }
 
-/// One pass over the table with a given relative ε.
+/// The table with symbolic ε entries.
 struct Pass {
-    rows: [[f64; MAX_COLS]; MAX_DEGREE + 1],
+    rows: [[Laurent; MAX_COLS]; MAX_DEGREE + 1],
     n_rows: usize,
     used_eps: bool,
     zero_first: Vec<usize, { MAX_DEGREE + 1 }>,
@@ -141,43 +156,37 @@ struct Pass {
     zero_rows: Vec<(usize, Poly), { MAX_DEGREE + 1 }>,
 }
 
-fn is_cancelled(ad: f64, bc: f64) -> bool {
-    libm::fabs(ad - bc) <= ZERO_TOL * (libm::fabs(ad) + libm::fabs(bc))
-}
-
-fn build(q: &Poly, eps: f64) -> Pass {
+fn build(q: &Poly) -> Pass {
     let n = q.degree();
     let mut p = Pass {
-        rows: [[0.0; MAX_COLS]; MAX_DEGREE + 1],
+        rows: [[Laurent::ZERO; MAX_COLS]; MAX_DEGREE + 1],
         n_rows: n + 1,
         used_eps: false,
         zero_first: Vec::new(),
         zero_rows: Vec::new(),
     };
-    let c = q.coeffs();
-    for (i, &a) in c.iter().enumerate() {
-        p.rows[i % 2][i / 2] = a;
+    for (i, &a) in q.coeffs().iter().enumerate() {
+        p.rows[i % 2][i / 2] = Laurent::constant(a);
     }
     for r in 1..=n {
         if r >= 2 {
             let a = p.rows[r - 1][0];
             for j in 0..MAX_COLS - 1 {
-                let ad = a * p.rows[r - 2][j + 1];
-                let bc = p.rows[r - 2][0] * p.rows[r - 1][j + 1];
-                p.rows[r][j] = if is_cancelled(ad, bc) {
-                    0.0
-                } else {
-                    (ad - bc) / a
-                };
+                let ad = a.mul(&p.rows[r - 2][j + 1]);
+                let bc = p.rows[r - 2][0].mul(&p.rows[r - 1][j + 1]);
+                p.rows[r][j] = ad.sub(&bc).div(&a);
             }
+            p.rows[r][MAX_COLS - 1] = Laurent::ZERO;
         }
         let power = n - r;
-        if p.rows[r].iter().all(|&v| v == 0.0) {
-            // Zero row: the auxiliary polynomial is the row above (power + 1, even steps).
+        if p.rows[r].iter().all(Laurent::is_zero) {
+            // Zero row: the auxiliary polynomial is the row above (power + 1, even steps);
+            // its derivative replaces the row (symbolically, so ε entries carry through).
             let ap = power + 1;
             let mut asc = [0.0; MAX_DEGREE + 1];
             for j in 0..=ap / 2 {
-                asc[ap - 2 * j] = p.rows[r - 1][j];
+                let e = p.rows[r - 1][j];
+                asc[ap - 2 * j] = e.limit().unwrap_or_else(|| e.value_at(EPS_DISPLAY));
             }
             if let Ok(aux) = Poly::from_ascending(&asc[..=ap]) {
                 let _ = p.zero_rows.push((r, aux));
@@ -185,22 +194,19 @@ fn build(q: &Poly, eps: f64) -> Pass {
             for j in 0..MAX_COLS {
                 let k = ap as i64 - 2 * j as i64;
                 p.rows[r][j] = if k >= 1 {
-                    p.rows[r - 1][j] * k as f64
+                    p.rows[r - 1][j].scale(k as f64)
                 } else {
-                    0.0
+                    Laurent::ZERO
                 };
             }
         }
-        if p.rows[r][0] == 0.0 {
+        if p.rows[r][0].is_zero() {
             let scale = p.rows[r]
                 .iter()
-                .fold(0.0f64, |m, &v| libm::fmax(m, libm::fabs(v)));
-            let scale = if scale > 0.0 {
-                scale
-            } else {
-                libm::fabs(p.rows[r - 1][0])
-            };
-            p.rows[r][0] = eps * scale;
+                .filter_map(Laurent::leading)
+                .fold(0.0f64, |m, (c, _)| libm::fmax(m, libm::fabs(c)));
+            let scale = if scale > 0.0 { scale } else { 1.0 };
+            p.rows[r][0] = Laurent::epsilon(scale);
             p.used_eps = true;
             let _ = p.zero_first.push(power);
         }
@@ -211,19 +217,57 @@ fn build(q: &Poly, eps: f64) -> Pass {
 fn signs(p: &Pass) -> [i8; MAX_DEGREE + 1] {
     let mut s = [0i8; MAX_DEGREE + 1];
     for (k, row) in p.rows[..p.n_rows].iter().enumerate() {
-        s[k] = if row[0] > 0.0 {
-            1
-        } else if row[0] < 0.0 {
-            -1
-        } else {
-            0
-        };
+        s[k] = row[0].sign();
     }
     s
 }
 
 fn sign_changes(s: &[i8]) -> usize {
     s.windows(2).filter(|w| w[0] * w[1] < 0).count()
+}
+
+/// Counts of a table: (sign changes, jω roots of the first zero row, repeated jω).
+fn pass_counts(p: &Pass) -> (usize, usize, bool) {
+    let sg = signs(p);
+    let changes = sign_changes(&sg[..p.n_rows]);
+    let mut jw = 0;
+    let mut repeated = false;
+    for (k, &(r, aux)) in p.zero_rows.iter().enumerate() {
+        let below = sign_changes(&sg[r - 1..p.n_rows]);
+        let j = aux.degree().saturating_sub(2 * below);
+        if k == 0 {
+            jw = j;
+        } else if j > 0 {
+            repeated = true;
+        }
+    }
+    (changes, jw, repeated)
+}
+
+/// The first polynomial with the same RHP and jω roots as `q` whose table needs no ε:
+/// `(a, counts)` with `a = 0` for the reversed polynomial, else `q·(s + a)`.
+fn alternative(q: &Poly) -> Option<(f64, (usize, usize, bool))> {
+    let mut rev = [0.0; MAX_DEGREE + 1];
+    let n = q.degree();
+    for (i, &c) in q.coeffs().iter().enumerate() {
+        rev[n - i] = c;
+    }
+    // q(0) ≠ 0 after the origin roots are divided out, so the reversal keeps the degree.
+    let reversed = Poly::from_descending(&rev[..=n]).ok()?;
+    let mut candidates: Vec<(f64, Poly), 5> = Vec::new();
+    let _ = candidates.push((0.0, reversed));
+    for a in [1.0, 2.0, 0.5, 3.0] {
+        if let Some(m) = Poly::from_descending(&[1.0, a])
+            .ok()
+            .and_then(|l| q.mul(&l))
+        {
+            let _ = candidates.push((a, m));
+        }
+    }
+    candidates.iter().find_map(|(a, c)| {
+        let p = build(c);
+        (!p.used_eps).then(|| (*a, pass_counts(&p)))
+    })
 }
 
 /// `q = g·r` with `g = gcd(even part, odd part)` of degree ≥ 1: the tables of `g` and `r`.
@@ -254,16 +298,15 @@ impl Routh {
         if origin > 0 {
             push(&mut special, SpecialCase::OriginRoots { count: origin })?;
         }
-        let mut pass = build(&q, EPSILONS[0]);
-        let mut epsilon = None;
-        if pass.used_eps {
-            let mid = build(&q, EPSILONS[1]);
-            let last = build(&q, EPSILONS[2]);
-            if signs(&mid) != signs(&last) {
-                push(&mut special, SpecialCase::EpsilonInconclusive)?;
+        let pass = build(&q);
+        let epsilon = pass.used_eps.then_some(EPS_DISPLAY);
+        let mut rows = [[0.0; MAX_COLS]; MAX_DEGREE + 1];
+        let mut leading = [(0.0, 0i32); MAX_DEGREE + 1];
+        for (k, row) in pass.rows[..pass.n_rows].iter().enumerate() {
+            for (j, e) in row.iter().enumerate() {
+                rows[k][j] = e.value_at(EPS_DISPLAY);
             }
-            pass = last;
-            epsilon = Some(EPSILONS[2]);
+            leading[k] = row[0].leading().unwrap_or((0.0, 0));
         }
         let sg = signs(&pass);
         let n_rows = pass.n_rows;
@@ -293,7 +336,19 @@ impl Routh {
         }
         let mut rhp_table = changes;
         if pass.used_eps {
-            if let Some((g, tg, tr)) = symmetric_split(&q)? {
+            if let Some((a, (rhp, jw, rep))) = alternative(&q) {
+                rhp_table = rhp;
+                jw_table = origin + jw;
+                repeated_jw = origin >= 2 || rep;
+                push(
+                    &mut special,
+                    SpecialCase::Alternative {
+                        times_s_plus: a,
+                        rhp_roots: rhp,
+                        jw_roots: jw,
+                    },
+                )?;
+            } else if let Some((g, tg, tr)) = symmetric_split(&q)? {
                 rhp_table = tg.rhp_roots() + tr.rhp_roots();
                 jw_table = origin + tg.jw_roots() + tr.jw_roots();
                 repeated_jw = origin >= 2 || tg.repeated_jw() || tr.repeated_jw();
@@ -308,6 +363,7 @@ impl Routh {
             }
         }
         let (_, jw_r, rhp_r) = all_roots.count_halves();
+        let mut counts_from_roots = false;
         if jw_r != jw_table || rhp_r != rhp_table {
             push(
                 &mut special,
@@ -316,14 +372,30 @@ impl Routh {
                     jw_from_roots: jw_r,
                 },
             )?;
+            // Only the ε table (no exact alternative) is known to miscount; there the roots
+            // are the better answer.
+            let exact = special.iter().any(|c| {
+                matches!(
+                    c,
+                    SpecialCase::Alternative { .. } | SpecialCase::SymmetricFactor { .. }
+                )
+            });
+            if pass.used_eps && !exact {
+                rhp_table = rhp_r;
+                jw_table = jw_r;
+                repeated_jw = repeated_jw || all_roots.has_repeated_axis_root();
+                counts_from_roots = true;
+            }
         }
         Ok(Routh {
             poly: q,
-            rows: pass.rows,
+            rows,
+            leading,
             n_rows,
             epsilon,
             special,
             sign_changes: changes,
+            counts_from_roots,
             rhp_table,
             jw_table,
             repeated_jw: repeated_jw || all_roots.has_repeated_axis_root(),
@@ -353,7 +425,13 @@ impl Routh {
         self.rows().iter().map(|r| r[0])
     }
 
-    /// The relative ε used in the final table, if any.
+    /// First-column entries as their leading term `(coefficient, power of ε)` in the limit
+    /// ε → 0⁺ (power 0 for ordinary entries).
+    pub fn first_column_leading(&self) -> &[(f64, i32)] {
+        &self.leading[..self.n_rows]
+    }
+
+    /// The numerical ε of the displayed rows, when the ε method was used.
     pub fn epsilon(&self) -> Option<f64> {
         self.epsilon
     }
@@ -391,7 +469,15 @@ impl Routh {
 
     /// Table and roots give the same RHP and jω counts.
     pub fn roots_agree(&self) -> bool {
-        self.rhp_from_roots == self.rhp_table && self.jw_from_roots == self.jw_table
+        !self.counts_from_roots
+            && self.rhp_from_roots == self.rhp_table
+            && self.jw_from_roots == self.jw_table
+    }
+
+    /// The ε table disagreed with the roots and had no exact alternative, so
+    /// [`Routh::rhp_roots`] and [`Routh::jw_roots`] are the roots' counts.
+    pub fn counts_from_roots(&self) -> bool {
+        self.counts_from_roots
     }
 
     /// Asymptotically stable: no RHP and no jω root, by the table and by the roots.
@@ -453,6 +539,13 @@ mod tests {
         assert_eq!(r.sign_changes(), 2);
         assert_eq!((r.rhp_roots(), r.jw_roots()), (2, 0));
         assert!(r.roots_agree() && !r.stable());
+        // Nise's first column: 1, 2, ε, (6ε − 7)/ε, (42ε − 49 − 6ε²)/(12ε − 14), 3; ours is
+        // not divided through (row s^3 = 3.5ε from (2·3 − 1·6)/2 = 0 → ε·max|row| = 3.5ε),
+        // leading terms 1, 2, 3.5ε, −2/ε, 3.5, 3.
+        assert_eq!(
+            r.first_column_leading(),
+            [(1.0, 0), (2.0, 0), (3.5, 1), (-2.0, -1), (3.5, 0), (3.0, 0)]
+        );
         // The s^3 entry is ε (> 0), the s^2 entry (6ε − 7)/ε → −∞.
         let c = col(&r);
         assert!(
@@ -526,23 +619,52 @@ mod tests {
     #[test]
     fn epsilon_table_hiding_jw_roots_is_caught() {
         // (s − 1)^2 (s^2 + 1)(s^2 + 2s + 2) = s^6 − 2s^3 + s^2 − 2s + 2 (found by the
-        // property test below): a zero first element at s^5 and the ε table shows 4 sign
-        // changes and no zero row, hiding ±j. gcd(even, odd) = s^2 + 1 is split off: the
-        // counts become 2 RHP (the double root at 1) and 2 jω roots, as the roots say.
+        // property test below): a zero first element at s^5; the ε table's first column is
+        // 1, 2ε, 1/ε, −2, 2, 4ε, 2: the s^1 row that would be zero (±j) is 4ε, so the table
+        // alone says 2 RHP and no jω root. gcd(even, odd) = s^2 + 1 is split off: the counts
+        // become 2 RHP (the double root at 1) and 2 jω roots, as the roots say.
         let r = table("s^6 - 2 s^3 + s^2 - 2 s + 2");
-        assert_eq!(r.sign_changes(), 4);
+        assert_eq!(r.sign_changes(), 2);
+        assert_eq!(
+            r.first_column_leading(),
+            [
+                (1.0, 0),
+                (2.0, 1),
+                (1.0, -1),
+                (-2.0, 0),
+                (2.0, 0),
+                (4.0, 1),
+                (2.0, 0)
+            ]
+        );
         assert_eq!((r.rhp_roots(), r.jw_roots()), (2, 2));
         assert!(r.roots_agree());
-        let split = r.special_cases().iter().find_map(|c| match c {
-            SpecialCase::SymmetricFactor {
-                factor,
-                rhp_roots,
-                jw_roots,
-            } => Some((factor.coeffs().to_vec(), *rhp_roots, *jw_roots)),
-            _ => None,
-        });
-        assert_eq!(split, Some((std::vec![1.0, 0.0, 1.0], 0, 2)));
+        // The reversed polynomial 2s^6 − 2s^5 + s^4 − 2s^3 + 1 needs no ε and gives the
+        // exact counts (its zero row finds ±j).
+        assert!(r.special_cases().contains(&SpecialCase::Alternative {
+            times_s_plus: 0.0,
+            rhp_roots: 2,
+            jw_roots: 2
+        }));
+        // The gcd split on its own gives the same: g = s^2 + 1 (0 RHP, 2 jω), the quotient
+        // s^4 − s^2 − 2s + 2 = (s − 1)^2 (s^2 + 2s + 2) (2 RHP).
+        let (g, tg, tr) = symmetric_split(r.reduced_poly()).unwrap().unwrap();
+        assert_eq!(g.coeffs(), [1.0, 0.0, 1.0]);
+        assert_eq!((tg.rhp_roots(), tg.jw_roots()), (0, 2));
+        assert_eq!((tr.rhp_roots(), tr.jw_roots()), (2, 0));
         assert!(!r.stable() && !r.marginal());
+    }
+
+    #[test]
+    fn several_epsilons_miscount_and_fall_back_to_the_roots() {
+        // s^9 + s^7 − s^2 − 2 (found by the property test): zeros at s^8 and s^6; the ε table
+        // has 3 sign changes but numpy.roots gives 5 RHP roots (0.0953 ± 1.1243j,
+        // 0.7061 ± 0.7949j, 1.0568); the reversed and (s + a) forms also need ε, so the
+        // roots' counts are reported and flagged.
+        let r = table("s^9 + s^7 - s^2 - 2");
+        assert_eq!(r.sign_changes(), 3);
+        assert_eq!((r.rhp_roots(), r.jw_roots()), (5, 0));
+        assert!(r.counts_from_roots() && !r.roots_agree() && !r.stable());
     }
 
     #[test]
@@ -600,6 +722,28 @@ mod props {
             let t = Routh::new(&p).unwrap();
             prop_assert_eq!((t.rhp_roots(), t.jw_roots()), (rhp, jw), "{} {:?}", p, t.special_cases());
             prop_assert_eq!(t.stable(), rhp == 0 && jw == 0);
+        }
+    }
+}
+
+#[cfg(test)]
+mod explore_props {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 500, ..ProptestConfig::default() })]
+        /// Small-integer coefficients (many zeros, so every special case occurs): the counts
+        /// reported equal the roots' counts, and only the ε-only fallback may disagree.
+        #[test]
+        fn small_integer_polys(c in proptest::collection::vec(-2i32..=2, 2..=11)) {
+            let v: std::vec::Vec<f64> = c.iter().map(|&x| x as f64).collect();
+            if let Ok(p) = Poly::from_descending(&v) {
+                let t = Routh::new(&p).unwrap();
+                let (_, jw, rhp) = t.roots().count_halves();
+                prop_assert_eq!((t.rhp_roots(), t.jw_roots()), (rhp, jw), "{} {:?}", p, t.special_cases());
+                prop_assert!(t.roots_agree() || t.counts_from_roots());
+            }
         }
     }
 }

@@ -19,8 +19,8 @@ pub struct RowReport {
 /// One special case met.
 #[derive(Debug, Clone, Serialize)]
 pub struct SpecialReport {
-    /// `zero_first_element`, `zero_row`, `origin_roots`, `symmetric_factor`,
-    /// `roots_disagree`, `epsilon_inconclusive`.
+    /// `zero_first_element`, `zero_row`, `origin_roots`, `alternative_polynomial`,
+    /// `symmetric_factor`, `roots_disagree`.
     pub kind: String,
     /// Power of the row concerned (zero first element, zero row).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -49,7 +49,11 @@ pub struct RouthReport {
     pub rows: Vec<RowReport>,
     /// First column of the table (ε entries hold the smallest ε used).
     pub first_column: Vec<f64>,
-    /// Relative ε of the final table, when the ε method was used.
+    /// First column in the limit ε → 0⁺: each entry's leading term as text (`"2"`,
+    /// `"3.5 ε"`, `"-3.5 / ε"`).
+    pub first_column_limit: Vec<String>,
+    /// The numerical ε of `rows` and `first_column`, when the ε method was used (signs come
+    /// from the symbolic limit).
     pub epsilon: Option<f64>,
     /// Sign changes in the first column.
     pub sign_changes: usize,
@@ -65,6 +69,8 @@ pub struct RouthReport {
     pub roots: Vec<[f64; 2]>,
     /// The roots' counts agree with the table's.
     pub roots_agree: bool,
+    /// The counts are the roots' (the ε table disagreed and had no exact alternative).
+    pub counts_from_roots: bool,
     /// No RHP and no jω root.
     pub stable: bool,
     /// No RHP root and only simple jω roots.
@@ -81,6 +87,16 @@ fn root_pairs(p: &Poly) -> Result<Vec<[f64; 2]>, StabilityError> {
         message: e.to_string(),
     })?;
     Ok(r.as_slice().iter().map(|z| [z.re, z.im]).collect())
+}
+
+fn leading_text(c: f64, p: i32) -> String {
+    match p {
+        0 => format!("{c}"),
+        1 => format!("{c} ε"),
+        -1 => format!("{c} / ε"),
+        p if p > 0 => format!("{c} ε^{p}"),
+        p => format!("{c} / ε^{}", -p),
+    }
 }
 
 /// Build the report for `p`.
@@ -128,13 +144,38 @@ pub fn routh_report(p: &Poly) -> Result<RouthReport, StabilityError> {
                 rhp_from_roots,
                 jw_from_roots,
             } => {
-                s.note = format!(
-                    "the roots give {rhp_from_roots} RHP and {jw_from_roots} jω roots, the \
-                     table {} and {}",
-                    t.rhp_roots(),
-                    t.jw_roots()
-                );
+                s.note = if t.counts_from_roots() {
+                    format!(
+                        "the ε table's {} sign changes disagree with the roots \
+                         ({rhp_from_roots} RHP, {jw_from_roots} jω) and no ε-free alternative \
+                         table exists: the counts reported are the roots'",
+                        t.sign_changes()
+                    )
+                } else {
+                    format!(
+                        "the roots give {rhp_from_roots} RHP and {jw_from_roots} jω roots, \
+                         the table {} and {}",
+                        t.rhp_roots(),
+                        t.jw_roots()
+                    )
+                };
                 warnings.push(s.note.clone());
+            }
+            SpecialCase::Alternative {
+                times_s_plus,
+                rhp_roots,
+                jw_roots,
+            } => {
+                let which = if times_s_plus == 0.0 {
+                    "the reversed polynomial s^n·p(1/s)".to_owned()
+                } else {
+                    format!("p(s)·(s + {times_s_plus})")
+                };
+                s.jw_roots = Some(jw_roots);
+                s.note = format!(
+                    "counts from the regular table (no ε) of {which}, which has the same RHP \
+                     and jω roots: {rhp_roots} RHP, {jw_roots} jω"
+                );
             }
             SpecialCase::SymmetricFactor {
                 factor,
@@ -150,10 +191,6 @@ pub fn routh_report(p: &Poly) -> Result<RouthReport, StabilityError> {
                      of the factor and the quotient, not from the ε table's {} sign changes",
                     t.sign_changes()
                 );
-            }
-            SpecialCase::EpsilonInconclusive => {
-                s.note = "the sign pattern changed between ε = 1e-6 and 1e-9".to_owned();
-                warnings.push(s.note.clone());
             }
         }
         special_cases.push(s);
@@ -191,6 +228,11 @@ pub fn routh_report(p: &Poly) -> Result<RouthReport, StabilityError> {
         degree: p.degree(),
         rows,
         first_column: t.first_column().collect(),
+        first_column_limit: t
+            .first_column_leading()
+            .iter()
+            .map(|&(c, p)| leading_text(c, p))
+            .collect(),
         epsilon: t.epsilon(),
         sign_changes: t.sign_changes(),
         rhp_roots: t.rhp_roots(),
@@ -199,6 +241,7 @@ pub fn routh_report(p: &Poly) -> Result<RouthReport, StabilityError> {
         special_cases,
         roots: t.roots().as_slice().iter().map(|z| [z.re, z.im]).collect(),
         roots_agree: t.roots_agree(),
+        counts_from_roots: t.counts_from_roots(),
         stable,
         marginal,
         verdict: verdict.to_owned(),
@@ -219,7 +262,15 @@ pub fn format_routh(r: &RouthReport) -> String {
         let _ = writeln!(o);
     }
     if let Some(e) = r.epsilon {
-        let _ = writeln!(o, "(ε entries shown at ε = {e:e} × row scale)");
+        let _ = writeln!(
+            o,
+            "(ε entries shown at ε = {e:e}; signs from the limit ε → 0⁺)"
+        );
+        let _ = writeln!(
+            o,
+            "first column as ε → 0⁺: {}",
+            r.first_column_limit.join(", ")
+        );
     }
     let _ = writeln!(o, "sign changes in the first column: {}", r.sign_changes);
     let _ = writeln!(
