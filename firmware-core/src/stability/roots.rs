@@ -23,6 +23,10 @@ pub const CLUSTER_TOL: f64 = 1e-5;
 /// double real root, which the iteration returns as a pair `x ± j·O(sqrt(eps))`.
 pub const IMAG_TOL: f64 = 1e-7;
 
+/// Largest relative distance between a root and the conjugate of its partner when the two
+/// are made exact conjugates.
+pub const PAIR_TOL: f64 = 1e-3;
+
 const MAX_ITER: usize = 800;
 
 /// Where a root lies.
@@ -289,6 +293,10 @@ fn clean_conjugates(z: &mut [Complex]) {
                 best = Some(j);
             }
         }
+        // Only a close partner: clustered roots (multiplicity m, error ~eps^(1/m)) may have
+        // no exact mirror image, and must not be averaged with a distant root.
+        let best =
+            best.filter(|&j| (z[j] - target).abs() <= PAIR_TOL * libm::fmax(1.0, z[i].abs()));
         if let Some(j) = best {
             let re = 0.5 * (z[i].re + z[j].re);
             let im = 0.5 * (z[i].im - z[j].im);
@@ -355,6 +363,21 @@ mod tests {
         assert_eq!(r.as_slice()[1], Complex::real(0.0));
         assert_eq!(r.as_slice()[2], Complex::real(0.0));
         assert!(r.has_repeated_axis_root());
+        // (s + 1)(s^2 + s + 1)(s − 1)^4 = s^7 − 2s^6 + s^4 + s^3 − 2s + 1 (found by the Routh
+        // property test): the quadruple root at 1 is found only to ~eps^(1/4) ≈ 1e-4 and
+        // must not be paired with −0.5 − 0.866j.
+        let r = roots(&Poly::parse("s^7 - 2 s^6 + s^4 + s^3 - 2 s + 1").unwrap()).unwrap();
+        assert_eq!(r.count_halves(), (3, 0, 4));
+        assert!(
+            r.as_slice()
+                .iter()
+                .any(|z| close(*z, -0.5, 0.866_025_403_784_438_6, 1e-9))
+        );
+        assert!(
+            r.as_slice()
+                .iter()
+                .any(|z| close(*z, -0.5, -0.866_025_403_784_438_6, 1e-9))
+        );
         // Wilkinson-like spread: (s+1)(s+2)...(s+10), degree 10.
         let mut w = Poly::parse("1").unwrap();
         for k in 1..=10 {

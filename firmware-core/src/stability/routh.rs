@@ -372,14 +372,11 @@ impl Routh {
                     jw_from_roots: jw_r,
                 },
             )?;
-            // Only the ε table (no exact alternative) is known to miscount; there the roots
-            // are the better answer.
-            let exact = special.iter().any(|c| {
-                matches!(
-                    c,
-                    SpecialCase::Alternative { .. } | SpecialCase::SymmetricFactor { .. }
-                )
-            });
+            // An ε-free alternative table is exact; the ε table (and the gcd split, whose
+            // quotient may need ε again) can miscount: there the roots are the better answer.
+            let exact = special
+                .iter()
+                .any(|c| matches!(c, SpecialCase::Alternative { .. }));
             if pass.used_eps && !exact {
                 rhp_table = rhp_r;
                 jw_table = jw_r;
@@ -474,7 +471,8 @@ impl Routh {
             && self.jw_from_roots == self.jw_table
     }
 
-    /// The ε table disagreed with the roots and had no exact alternative, so
+    /// The ε table (or the gcd split) disagreed with the roots and had no ε-free
+    /// alternative, so
     /// [`Routh::rhp_roots`] and [`Routh::jw_roots`] are the roots' counts.
     pub fn counts_from_roots(&self) -> bool {
         self.counts_from_roots
