@@ -160,6 +160,7 @@ mod nalgebra_check {
                 assert!(rel < 1e-6, "case {case} {c:?}: ({re}, {im}) off by {d}");
             }
         }
+        eprintln!("worst relative deviation {worst:e}");
         assert!(worst < 1e-6, "worst {worst}");
     }
 }
