@@ -12,6 +12,7 @@
 //!
 //! Units: N and m/s inside; kgf and knots only as extra columns for comparison with the thesis.
 
+pub mod curves;
 pub mod segments;
 
 use std::io::Write;
