@@ -54,7 +54,7 @@ pub fn drag_curves(predictor: &Predictor, rows: &[Comparison]) -> DragCurves {
         predicted: Vec::new(),
         valid_ranges_kn: Vec::new(),
     };
-    if !(top_kn > 0.0) {
+    if top_kn.is_nan() || top_kn <= 0.0 {
         return c;
     }
     let mut open: Option<f64> = None;
