@@ -7,7 +7,8 @@
 //!
 //! Tolerances (relative to `max(1, |z|)`):
 //! * [`AXIS_TOL`] = 1e-6: a root with `|Re z| ≤ AXIS_TOL·max(1,|z|)` is "on the jω axis";
-//! * [`CLUSTER_TOL`] = 1e-5: roots closer than this are counted as one repeated root.
+//! * [`CLUSTER_TOL`] = 1e-5: roots closer than this are counted as one repeated root;
+//! * [`IMAG_TOL`] = 1e-7: smaller imaginary parts are set to zero (real roots).
 //!
 //! No panics; a polynomial whose iteration does not converge comes back as an error value.
 
@@ -18,8 +19,9 @@ use super::poly::{MAX_DEGREE, Poly};
 pub const AXIS_TOL: f64 = 1e-6;
 /// Relative distance under which two roots count as one repeated root.
 pub const CLUSTER_TOL: f64 = 1e-5;
-/// Imaginary parts below `IMAG_TOL·max(1,|z|)` are set to zero (real roots).
-pub const IMAG_TOL: f64 = 1e-9;
+/// Imaginary parts below `IMAG_TOL·max(1,|z|)` are set to zero: real roots, including a
+/// double real root, which the iteration returns as a pair `x ± j·O(sqrt(eps))`.
+pub const IMAG_TOL: f64 = 1e-7;
 
 const MAX_ITER: usize = 800;
 
@@ -313,6 +315,8 @@ fn before(a: Complex, b: Complex) -> bool {
     a.re < b.re || (a.re == b.re && a.im > b.im)
 }
 
+impl core::error::Error for RootError {}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -361,6 +365,48 @@ mod tests {
         let r = roots(&w).unwrap();
         for (k, z) in r.as_slice().iter().enumerate() {
             assert!(close(*z, -((10 - k) as f64), 0.0, 1e-6), "{k}: {z:?}");
+        }
+    }
+}
+
+#[cfg(test)]
+mod props {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+        /// Polynomials built from distinct known roots (real, and conjugate pairs spread on
+        /// an annulus 0.1..10): every root is recovered to 1e-7·max(1, |z|).
+        #[test]
+        fn recovers_constructed_roots(
+            reals in proptest::collection::vec(-10.0f64..10.0, 0..4),
+            pairs in proptest::collection::vec((-10.0f64..10.0, 0.1f64..10.0), 0..4),
+        ) {
+            let mut want: std::vec::Vec<Complex> = std::vec::Vec::new();
+            let mut p = Poly::from_descending(&[1.0]).unwrap();
+            for &r in &reals {
+                want.push(Complex::real(r));
+                p = p.mul(&Poly::from_descending(&[1.0, -r]).unwrap()).unwrap();
+            }
+            for &(re, im) in &pairs {
+                want.push(Complex::new(re, im));
+                want.push(Complex::new(re, -im));
+                let q = Poly::from_descending(&[1.0, -2.0 * re, re * re + im * im]).unwrap();
+                p = p.mul(&q).unwrap();
+            }
+            // Keep the roots distinct (clusters are covered by the repeated-root tests).
+            for i in 0..want.len() {
+                for j in 0..i {
+                    prop_assume!((want[i] - want[j]).abs() > 0.05);
+                }
+            }
+            let got = roots(&p).unwrap();
+            prop_assert_eq!(got.len(), want.len());
+            for w in &want {
+                let d = got.as_slice().iter().map(|g| (*g - *w).abs()).fold(f64::INFINITY, f64::min);
+                prop_assert!(d <= 1e-7 * libm::fmax(1.0, w.abs()), "{} {:?}: {:?}", p, w, got);
+            }
         }
     }
 }
