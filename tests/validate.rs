@@ -79,6 +79,7 @@ fn thesis_run_comparison_table_and_report() {
     let dir = tempfile::tempdir().unwrap();
     let seg = dir.path().join("segments.csv");
     let report = dir.path().join("report.csv");
+    let plot = dir.path().join("drag.svg");
     let measured = thesis_segments(&seg);
     assert_eq!(measured.len(), 16);
     let out = wigbench(&[
@@ -89,11 +90,23 @@ fn thesis_run_comparison_table_and_report() {
         seg.to_str().unwrap(),
         "--csv",
         report.to_str().unwrap(),
+        "--plot",
+        plot.to_str().unwrap(),
     ]);
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
+    );
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    assert!(
+        svg.starts_with("<svg") || svg.contains("<svg"),
+        "not an SVG"
+    );
+    // 16 measured markers, one shaded valid range, legend entries.
+    assert!(
+        svg.contains("speed (kn)") && svg.contains("inside Savitsky"),
+        "labels"
     );
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(

@@ -9,6 +9,8 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use wigbench::hydro::{AeroDragSection, HullParams};
+use wigbench::validate::curves::drag_curves;
+use wigbench::validate::plot::write_plot;
 use wigbench::validate::{Predictor, read_segments, write_csv, write_table};
 use wigbench::vehicle::Vehicle;
 
@@ -21,6 +23,10 @@ pub struct Args {
     /// Steady segments CSV as written by `wigbench replay` (columns speed_mps, drag_n, ...).
     #[arg(long)]
     segments: PathBuf,
+    /// Draw measured and predicted drag against speed here (.svg or .png), the valid
+    /// Savitsky range shaded.
+    #[arg(long)]
+    plot: Option<PathBuf>,
     /// Write a CSV report here.
     #[arg(long)]
     csv: Option<PathBuf>,
@@ -48,6 +54,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .with_context(|| format!("{}: cannot create report", path.display()))?;
         write_csv(&rows, std::io::BufWriter::new(file))
             .with_context(|| format!("{}: cannot write report", path.display()))?;
+    }
+    if let Some(path) = &args.plot {
+        write_plot(path, &drag_curves(&predictor, &rows), &rows)?;
     }
     Ok(())
 }

@@ -13,6 +13,7 @@
 //! Units: N and m/s inside; kgf and knots only as extra columns for comparison with the thesis.
 
 pub mod curves;
+pub mod plot;
 pub mod segments;
 
 use std::io::Write;
