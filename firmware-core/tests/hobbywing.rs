@@ -372,8 +372,16 @@ fn v4_len(f: &V4Frame) -> u64 {
     }
 }
 
+/// 256 cases by default (keeps the suite fast); `PROPTEST_CASES=N` for a deeper search.
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(256)
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(ProptestConfig::with_cases(cases()))]
 
     /// emit -> new_checked -> parse round trips, every format.
     #[test]
@@ -533,8 +541,12 @@ proptest! {
     }
 
     /// Bit errors, V4 (no checksum). Stated property: one bit flipped in each of up to 3
-    /// distinct data frames: every frame j such that neither j nor j + 1 was hit is emitted at
-    /// its offset with its values (j + 1's first byte is j's confirmation, rule V4-R4).
+    /// distinct frames: every frame j such that none of j − 2, j − 1, j, j + 1 was hit is
+    /// emitted at its offset with its values. Why that window: a hit frame h is lost; h − 1
+    /// loses its confirmation when h's sync byte is hit (rule V4-R4); and without a checksum a
+    /// flip can make a sync byte inside h from which a plausible 19/20-byte false frame
+    /// reaches over h + 1 and, when h and h + 1 are 13-byte info frames, into h + 2. (A longer
+    /// chain would need a further false sync byte at the false frame's end.)
     #[test]
     fn v4_bit_errors_cost_at_most_the_neighbours(
         frames in proptest::collection::vec(v4_frame(), 4..20),
@@ -549,7 +561,7 @@ proptest! {
         }
         let (out, _) = by_push::<HobbywingV4Framer>(&b);
         for (j, f) in frames.iter().enumerate() {
-            if !hit.contains(&j) && !hit.contains(&(j + 1)) {
+            if !(j.saturating_sub(2)..=j + 1).any(|h| hit.contains(&h)) {
                 prop_assert!(out.iter().any(|o| o.offset == offs[j] && o.frame == *f), "frame {}", j);
             }
         }

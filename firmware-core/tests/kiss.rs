@@ -90,6 +90,43 @@ fn whole_file_stream_gives_six_samples() {
     );
 }
 
+#[test]
+fn whole_file_with_byte_timestamps_uses_idle_gaps() {
+    // The file has no timestamps; give it the auto-telemetry timing of §2 ("a frame every
+    // 32 ms") at 115200 8N1 (86.8 µs per byte). With gaps, every frame comes out at its own
+    // last byte (no confirmation wait) and carries its first byte's time.
+    let v = common::load_vectors("kiss-blheli32.hex.txt");
+    let mut d = KissDecoder::new(0, MotorConfig::default());
+    let mut out = Vec::new();
+    let mut emitted_at = Vec::new();
+    for (k, line) in v.iter().enumerate() {
+        for (i, &b) in line.bytes.iter().enumerate() {
+            let t = 0.032 * k as f64 + i as f64 * 10.0 / 115_200.0;
+            d.push(b, Some(t), &mut |s| {
+                out.push(s);
+                emitted_at.push((k, i));
+            });
+        }
+    }
+    d.flush(&mut |s| out.push(s));
+    assert_eq!(out.len(), 6);
+    // Frame 0 has no gap before it (first byte of the capture): it is accepted when the gap
+    // after it ends the burst exactly at its end (R6), i.e. at frame 1's first byte. From then
+    // on the framer is locked at each gap and every frame comes out at its last byte.
+    assert_eq!(emitted_at[0], (1, 0));
+    assert!(
+        emitted_at[1..]
+            .iter()
+            .enumerate()
+            .all(|(j, &e)| e == (j + 1, 9))
+    );
+    for (k, s) in out.iter().enumerate() {
+        assert_eq!(s.time_s, Some(0.032 * k as f64));
+    }
+    assert!(close(out[3].voltage_v, 12.42)); // §2 line 256
+    assert_eq!(out[3].erpm, Some(30_500.0));
+}
+
 // ---------------------------------------------------------------- property tests
 
 fn plausible_repr() -> impl Strategy<Value = TelemetryRepr> {
@@ -157,8 +194,16 @@ fn accounted(frames: &[Framed<KissFrame>], st: &FramerStats) -> bool {
     st.bytes_in == framed + st.bytes_skipped && st.frames_accepted == frames.len() as u64
 }
 
+/// 256 cases by default (keeps the suite fast); `PROPTEST_CASES=N` for a deeper search.
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(256)
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(ProptestConfig::with_cases(cases()))]
 
     /// emit -> new_checked -> parse gives the same repr back, for any field values.
     #[test]

@@ -28,8 +28,11 @@
 //!   from that boundary are tried as a KISS v1 (15 bytes, byte 12 ∉ {254, 255}), KISS v2
 //!   (21 bytes, byte 12 = 255) or AM32 (49 bytes) info frame, in that order. An info frame
 //!   needs its CRC and a confirmation: a telemetry candidate right after it, or the end of the
-//!   burst (idle gap or end of input) exactly at its end. Info frames are never looked for
-//!   while hunting (a 15-byte CRC-8 alone would match noise once in 256 windows).
+//!   burst (idle gap or end of input) exactly at its end. Telemetry takes precedence: the
+//!   info frame is refused when a confirmed telemetry pair (candidates at `p` and `p + 10`)
+//!   starts inside it, so noise followed by clean frames is never swallowed by a chance CRC
+//!   match of a 49-byte window. Info frames are never looked for while hunting (a CRC-8 alone
+//!   would match noise once in 256 windows).
 //! * **R4 loss of lock.** When neither R2 nor R3 applies, the failure counts as
 //!   `checksum_errors` (CRC mismatch) or `frames_rejected` (CRC good, implausible), the lock is
 //!   dropped and hunting (R1) restarts one byte after the failed boundary, over the bytes
@@ -51,9 +54,10 @@
 //! same frames and counters as pushing byte by byte.
 //!
 //! # Fast path
-//! `feed` decodes locked, back-to-back telemetry straight from the input slice, four frames
-//! at a time (four independent CRC-8 chains through the 256-entry table), without copying.
+//! `feed` decodes locked, back-to-back telemetry straight from the input slice, eight frames
+//! at a time (eight independent CRC-8 chains through the 256-entry table), without copying.
 //! It falls back to the byte-wise state machine at the first window that is not a candidate.
+//! Measured by `cargo bench -p firmware-core --bench decode`.
 //!
 //! No-panic contract: no indexing can go out of bounds, counters saturate, and any input
 //! sequence leaves the framer in a valid state.
@@ -292,6 +296,9 @@ impl KissFramer {
             else {
                 continue;
             };
+            if self.telemetry_pair_inside(l) {
+                continue;
+            }
             if n >= l + TELEMETRY_LEN {
                 match self.window::<TELEMETRY_LEN>(l).map(candidate) {
                     Some(Ok(_)) => return InfoOutcome::Found(repr),
@@ -307,6 +314,20 @@ impl KissFramer {
             return InfoOutcome::NeedMore;
         }
         InfoOutcome::NotInfo
+    }
+
+    /// Whether a confirmed telemetry pair (candidates at `p` and `p + 10`) starts at some
+    /// `p` in `1..=l - 10`, i.e. inside an info frame of length `l` at the boundary (R3:
+    /// telemetry takes precedence over an info frame, whose CRC-8 alone matches 1 in 256).
+    fn telemetry_pair_inside(&self, l: usize) -> bool {
+        (1..=l.saturating_sub(TELEMETRY_LEN)).any(|p| {
+            matches!(self.window::<TELEMETRY_LEN>(p).map(candidate), Some(Ok(_)))
+                && matches!(
+                    self.window::<TELEMETRY_LEN>(p + TELEMETRY_LEN)
+                        .map(candidate),
+                    Some(Ok(_))
+                )
+        })
     }
 
     /// Run the rules over the buffered bytes as far as they allow.

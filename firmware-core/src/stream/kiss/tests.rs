@@ -164,6 +164,34 @@ fn r3_info_frames_at_a_locked_boundary() {
 }
 
 #[test]
+fn r3_telemetry_takes_precedence_over_an_info_crc_match() {
+    // Found by the noise property test: after a locked boundary, 9 noise bytes + 4 frames are
+    // exactly 49 bytes whose CRC-8 happens to match, i.e. an "AM32 info frame" ending at end
+    // of input. The confirmed telemetry pair inside it wins.
+    let r = crate::wire::kiss::TelemetryRepr {
+        voltage_raw: 300,
+        ..Default::default()
+    };
+    let mut f = [0u8; 10];
+    r.emit(&mut f).unwrap();
+    let noise = [185u8, 56, 70, 241, 95, 177, 224, 141, 88];
+    let bytes = cat(&[&f, &f, &noise, &f, &f, &f, &f]);
+    // The premise: bytes 20..69 do carry a valid 49-byte CRC.
+    assert_eq!(crate::checksum::crc8_07(&bytes[20..68]), bytes[68]);
+    let (frames, st) = run(&bytes, None);
+    assert_eq!(
+        frames.iter().map(|f| f.offset).collect::<Vec<_>>(),
+        [0, 10, 29, 39, 49, 59]
+    );
+    assert!(
+        frames
+            .iter()
+            .all(|f| matches!(f.frame, KissFrame::Telemetry(_)))
+    );
+    assert_eq!(st.bytes_skipped, 9);
+}
+
+#[test]
 fn r4_corrupt_frame_in_lock_is_a_checksum_error_and_costs_nothing_else() {
     let mut bad = F[2];
     bad[4] ^= 0x10; // bit error in the current field
