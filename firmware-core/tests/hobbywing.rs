@@ -169,6 +169,18 @@ fn xrotor_vectors_and_corrupt_frame() {
 
 #[test]
 fn xrotor_whole_file_rejects_corrupt_and_skips_ident() {
+    // With byte timestamps (19200 baud; the file's times are not monotonic: the ident frame,
+    // listed last, was captured first; a backwards step is not a gap) and without.
+    for baud in [Some(19_200.0), None] {
+        let mut dec = XRotorDecoder::new(2, MotorConfig::default());
+        let (s, st) = decode_file("hobbywing-xrotor-v4.hex.txt", &mut dec, baud);
+        assert_eq!((s.len(), st.checksum_errors), (3, 1));
+        assert_eq!(dec.framer().ignored_frames(), 1);
+        if baud.is_some() {
+            assert_eq!(s[0].time_s, Some(0.227980));
+            assert_eq!(s[2].time_s, Some(13.386616));
+        }
+    }
     let mut dec = XRotorDecoder::new(2, MotorConfig::default());
     let (s, st) = decode_file("hobbywing-xrotor-v4.hex.txt", &mut dec, None);
     assert_eq!(s.len(), 3);

@@ -301,6 +301,36 @@ proptest! {
 }
 
 #[test]
+fn am32_signed_temperature_through_the_decoder() {
+    use firmware_core::stream::kiss::TemperatureEncoding;
+    // §2 table: AM32 sends the temperature as a signed byte. −5 °C = 0xFB.
+    let r = TelemetryRepr {
+        temperature_raw: 0xFB,
+        voltage_raw: 1600,
+        current_raw: 0xFFFF, // saturated: invalid (§9 item 2)
+        consumption_mah: 1,
+        erpm_div100: 10,
+    };
+    let mut bytes = vec![0u8; 20];
+    r.emit(&mut bytes[..10]).unwrap();
+    r.emit(&mut bytes[10..]).unwrap();
+    let mut am32 = KissDecoder::new(0, MotorConfig::default())
+        .with_temperature_encoding(TemperatureEncoding::Signed);
+    let mut out = Vec::new();
+    am32.feed(&bytes, &mut |s| out.push(s));
+    am32.flush(&mut |s| out.push(s));
+    assert_eq!(out.len(), 2);
+    assert_eq!(out[0].temperature_c, Some(-5.0));
+    assert_eq!(out[0].current_a, None);
+    assert!(close(out[0].voltage_v, 16.0));
+    let mut kiss = KissDecoder::new(0, MotorConfig::default());
+    let mut out = Vec::new();
+    kiss.feed(&bytes, &mut |s| out.push(s));
+    kiss.flush(&mut |s| out.push(s));
+    assert_eq!(out[0].temperature_c, Some(251.0)); // the unsigned reading of the same byte
+}
+
+#[test]
 fn samples_match_frames_through_push_and_feed() {
     // The same whole stream through SampleSource::push and ::feed gives the same samples.
     let v = common::load_vectors("kiss-blheli32.hex.txt");

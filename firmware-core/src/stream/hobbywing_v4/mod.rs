@@ -23,6 +23,8 @@
 //! who knows the ESC model can preset the scaling with
 //! [`HobbywingV4Decoder::with_scaling`] (e.g. [`InfoRepr::V4_LV_SIGNATURE`]). Current is
 //! `None` when the info frame says there is no current sensor (c1 = 0, as on the V4 LV).
+//! The current is reported as measured; RF's habit of zeroing it at zero throttle (§3.1) is
+//! left to the caller, as is MSRC's warning that it is unreliable below ~25 % throttle.
 //! Counter gaps (frames lost on the wire) are counted in [`HobbywingV4Decoder::counter_gaps`].
 
 pub mod sync;

@@ -245,20 +245,16 @@ impl KissFramer {
 
     fn append(&mut self, byte: u8, time: f64) {
         if self.end == BUF_CAP {
-            if self.start > 0 {
-                self.buf.copy_within(self.start..self.end, 0);
-                self.times.copy_within(self.start..self.end, 0);
-                self.end -= self.start;
-                self.start = 0;
-            } else {
-                // Full buffer of undecided bytes (cannot happen: decisions need ≤ 59 bytes).
+            if self.start == 0 {
+                // A full buffer of undecided bytes cannot happen (every decision is reached
+                // within 59 bytes); should it, drop the oldest byte and hunt, staying bounded.
                 self.locked = false;
                 self.skip(1);
-                self.buf.copy_within(self.start..self.end, 0);
-                self.times.copy_within(self.start..self.end, 0);
-                self.end -= self.start;
-                self.start = 0;
             }
+            self.buf.copy_within(self.start..self.end, 0);
+            self.times.copy_within(self.start..self.end, 0);
+            self.end -= self.start;
+            self.start = 0;
         }
         if let (Some(b), Some(t)) = (self.buf.get_mut(self.end), self.times.get_mut(self.end)) {
             *b = byte;
