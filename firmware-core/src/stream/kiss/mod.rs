@@ -19,9 +19,10 @@
 //! * **R1b period memory.** After losing lock at boundary `b` (R4), a candidate starting at
 //!   `b + 10·k` with `10·k ≤ PHASE_HOLD` ([`PHASE_HOLD`] = 60 bytes) is accepted without
 //!   confirmation and restores the lock; a window at such an expected position that is not a
-//!   candidate counts like R4 (`checksum_errors` or `frames_rejected`). An isolated corrupted frame then costs only itself,
-//!   even when the frame after it is corrupted too. (The price: inside noise, a phase-aligned
-//!   window that passes CRC and plausibility is accepted, about once per 40,000 windows.)
+//!   candidate counts like R4 (`checksum_errors` or `frames_rejected`). A corrupted frame then
+//!   costs only itself, even when the frame after it is corrupted too. (The price: inside
+//!   noise, a phase-aligned window that passes CRC and plausibility is accepted; for uniform
+//!   random bytes that is 1/256 × 0.0066 ≈ one window in 39,000.)
 //! * **R2 locked.** In lock, the window at the expected boundary is accepted at once when it
 //!   is a candidate.
 //! * **R3 info frames.** When the window at a locked boundary is not a candidate, the bytes
@@ -44,6 +45,11 @@
 //! * **R6 end of burst / flush.** A hunting candidate, or an info frame, with no room left for
 //!   its confirmation is accepted when it ends exactly at the end of the burst; other leftover
 //!   bytes count as skipped. After [`Framer::flush`] the framer hunts again (R1).
+//!
+//! What the property tests in `tests/kiss.rs` show (stated exactly there): noise of any
+//! content and length up to 150 bytes between clean frames costs at most the first clean
+//! frame after it; up to three bit errors cost exactly the frames they hit, each counted as
+//! a checksum error; chunking never changes frames or counters.
 //!
 //! # Bounded state and delivery
 //! The framer buffers at most [`BUF_CAP`] bytes (enough for an AM32 info frame plus its
