@@ -229,9 +229,21 @@ proptest! {
         frames in proptest::collection::vec(plausible_repr(), 0..30),
         noise in proptest::collection::vec(any::<u8>(), 0..40),
         noise_at in 0usize..300,
+        info_at in proptest::option::of(0usize..30),
         cuts in proptest::collection::vec(0usize..70, 0..12),
     ) {
         let mut bytes = encode(&frames);
+        if let Some(k) = info_at {
+            // A KISS v2 info frame at a frame boundary (rule R3 in the chunked path too).
+            let info = firmware_core::wire::kiss::info::InfoRepr::KissV2 {
+                serial: [7; 12], firmware_version: 100, sub_version: b'a', esc_type: 0,
+                rotation_reversed: false, mode_3d: false, reserved: [0, 0],
+            };
+            let mut ib = [0u8; 21];
+            info.emit(&mut ib).unwrap();
+            let at = (10 * k).min(bytes.len());
+            bytes.splice(at..at, ib);
+        }
         let at = noise_at.min(bytes.len());
         bytes.splice(at..at, noise);
         let a = by_push(&bytes);

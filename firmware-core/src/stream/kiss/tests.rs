@@ -149,6 +149,23 @@ fn r3_info_frames_at_a_locked_boundary() {
     assert_eq!(st.checksum_errors, 0);
     assert_eq!(st.bytes_skipped, 0);
 
+    // KISS v1 (15 bytes, byte 12 = firmware version) between telemetry frames.
+    let v1 = InfoRepr::KissV1 {
+        serial: *b"V1-SERIAL-01",
+        firmware_version: 102,
+        sub_version: 3,
+        esc_type: 1,
+    };
+    let mut v1b = [0u8; 15];
+    v1.emit(&mut v1b).unwrap();
+    let (frames, st) = run(&cat(&[&F[0], &F[1], &v1b, &F[2], &F[3]]), None);
+    assert_eq!(
+        frames.iter().map(|f| f.offset).collect::<Vec<_>>(),
+        [0, 10, 20, 35, 45]
+    );
+    assert_eq!(frames[2].frame, KissFrame::Info(v1));
+    assert_eq!(st.checksum_errors, 0);
+
     // An info frame ending exactly at the end of input is accepted (R6 confirmation).
     let (frames, _) = run(&cat(&[&F[0], &F[1], &info]), None);
     assert_eq!(frames.len(), 3);
