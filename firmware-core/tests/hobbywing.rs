@@ -227,6 +227,24 @@ fn v5_derived_frame_and_whole_file() {
     assert!(close(s[0].voltage_v, 22.2, 1e-9) && close(s[0].current_a, 15.3, 1e-9));
 }
 
+#[test]
+fn decoders_are_boxable_send_sample_sources() {
+    // The host tools box every decoder as `Box<dyn SampleSource + Send>`.
+    let m = MotorConfig::default();
+    let all: Vec<Box<dyn SampleSource + Send>> = vec![
+        Box::new(HobbywingV4Decoder::new(0, m)),
+        Box::new(HobbywingV3Decoder::new(1, m)),
+        Box::new(XRotorDecoder::new(2, m)),
+        Box::new(HobbywingV5Decoder::new(3, m)),
+        Box::new(firmware_core::stream::kiss::KissDecoder::new(4, m)),
+    ];
+    for mut d in all {
+        d.feed(&[0x9B, 0x00, 0xFE], &mut |_| {});
+        d.flush(&mut |_| {});
+        assert_eq!(d.stats().bytes_in, 3);
+    }
+}
+
 // ------------------------------------------------------------------ property tests
 
 fn by_push<F: Framer + Default>(bytes: &[u8]) -> (Vec<Framed<F::Frame>>, FramerStats) {
