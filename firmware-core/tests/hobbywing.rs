@@ -169,6 +169,18 @@ fn xrotor_vectors_and_corrupt_frame() {
 
 #[test]
 fn xrotor_whole_file_rejects_corrupt_and_skips_ident() {
+    // With byte timestamps (19200 baud; the file's times are not monotonic: the ident frame,
+    // listed last, was captured first; a backwards step is not a gap) and without.
+    for baud in [Some(19_200.0), None] {
+        let mut dec = XRotorDecoder::new(2, MotorConfig::default());
+        let (s, st) = decode_file("hobbywing-xrotor-v4.hex.txt", &mut dec, baud);
+        assert_eq!((s.len(), st.checksum_errors), (3, 1));
+        assert_eq!(dec.framer().ignored_frames(), 1);
+        if baud.is_some() {
+            assert_eq!(s[0].time_s, Some(0.227980));
+            assert_eq!(s[2].time_s, Some(13.386616));
+        }
+    }
     let mut dec = XRotorDecoder::new(2, MotorConfig::default());
     let (s, st) = decode_file("hobbywing-xrotor-v4.hex.txt", &mut dec, None);
     assert_eq!(s.len(), 3);
@@ -213,6 +225,24 @@ fn v5_derived_frame_and_whole_file() {
     assert!(close(s[0].throttle, 0.45, 1e-12));
     assert!(close(s[0].temperature_c, 41.0, 0.0));
     assert!(close(s[0].voltage_v, 22.2, 1e-9) && close(s[0].current_a, 15.3, 1e-9));
+}
+
+#[test]
+fn decoders_are_boxable_send_sample_sources() {
+    // The host tools box every decoder as `Box<dyn SampleSource + Send>`.
+    let m = MotorConfig::default();
+    let all: Vec<Box<dyn SampleSource + Send>> = vec![
+        Box::new(HobbywingV4Decoder::new(0, m)),
+        Box::new(HobbywingV3Decoder::new(1, m)),
+        Box::new(XRotorDecoder::new(2, m)),
+        Box::new(HobbywingV5Decoder::new(3, m)),
+        Box::new(firmware_core::stream::kiss::KissDecoder::new(4, m)),
+    ];
+    for mut d in all {
+        d.feed(&[0x9B, 0x00, 0xFE], &mut |_| {});
+        d.flush(&mut |_| {});
+        assert_eq!(d.stats().bytes_in, 3);
+    }
 }
 
 // ------------------------------------------------------------------ property tests
@@ -372,8 +402,16 @@ fn v4_len(f: &V4Frame) -> u64 {
     }
 }
 
+/// 256 cases by default (keeps the suite fast); `PROPTEST_CASES=N` for a deeper search.
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(256)
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(ProptestConfig::with_cases(cases()))]
 
     /// emit -> new_checked -> parse round trips, every format.
     #[test]
@@ -533,8 +571,12 @@ proptest! {
     }
 
     /// Bit errors, V4 (no checksum). Stated property: one bit flipped in each of up to 3
-    /// distinct data frames: every frame j such that neither j nor j + 1 was hit is emitted at
-    /// its offset with its values (j + 1's first byte is j's confirmation, rule V4-R4).
+    /// distinct frames: every frame j such that none of j − 2, j − 1, j, j + 1 was hit is
+    /// emitted at its offset with its values. Why that window: a hit frame h is lost; h − 1
+    /// loses its confirmation when h's sync byte is hit (rule V4-R4); and without a checksum a
+    /// flip can make a sync byte inside h from which a plausible 19/20-byte false frame
+    /// reaches over h + 1 and, when h and h + 1 are 13-byte info frames, into h + 2. (A longer
+    /// chain would need a further false sync byte at the false frame's end.)
     #[test]
     fn v4_bit_errors_cost_at_most_the_neighbours(
         frames in proptest::collection::vec(v4_frame(), 4..20),
@@ -549,7 +591,7 @@ proptest! {
         }
         let (out, _) = by_push::<HobbywingV4Framer>(&b);
         for (j, f) in frames.iter().enumerate() {
-            if !hit.contains(&j) && !hit.contains(&(j + 1)) {
+            if !(j.saturating_sub(2)..=j + 1).any(|h| hit.contains(&h)) {
                 prop_assert!(out.iter().any(|o| o.offset == offs[j] && o.frame == *f), "frame {}", j);
             }
         }

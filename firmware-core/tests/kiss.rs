@@ -90,6 +90,43 @@ fn whole_file_stream_gives_six_samples() {
     );
 }
 
+#[test]
+fn whole_file_with_byte_timestamps_uses_idle_gaps() {
+    // The file has no timestamps; give it the auto-telemetry timing of §2 ("a frame every
+    // 32 ms") at 115200 8N1 (86.8 µs per byte). With gaps, every frame comes out at its own
+    // last byte (no confirmation wait) and carries its first byte's time.
+    let v = common::load_vectors("kiss-blheli32.hex.txt");
+    let mut d = KissDecoder::new(0, MotorConfig::default());
+    let mut out = Vec::new();
+    let mut emitted_at = Vec::new();
+    for (k, line) in v.iter().enumerate() {
+        for (i, &b) in line.bytes.iter().enumerate() {
+            let t = 0.032 * k as f64 + i as f64 * 10.0 / 115_200.0;
+            d.push(b, Some(t), &mut |s| {
+                out.push(s);
+                emitted_at.push((k, i));
+            });
+        }
+    }
+    d.flush(&mut |s| out.push(s));
+    assert_eq!(out.len(), 6);
+    // Frame 0 has no gap before it (first byte of the capture): it is accepted when the gap
+    // after it ends the burst exactly at its end (R6), i.e. at frame 1's first byte. From then
+    // on the framer is locked at each gap and every frame comes out at its last byte.
+    assert_eq!(emitted_at[0], (1, 0));
+    assert!(
+        emitted_at[1..]
+            .iter()
+            .enumerate()
+            .all(|(j, &e)| e == (j + 1, 9))
+    );
+    for (k, s) in out.iter().enumerate() {
+        assert_eq!(s.time_s, Some(0.032 * k as f64));
+    }
+    assert!(close(out[3].voltage_v, 12.42)); // §2 line 256
+    assert_eq!(out[3].erpm, Some(30_500.0));
+}
+
 // ---------------------------------------------------------------- property tests
 
 fn plausible_repr() -> impl Strategy<Value = TelemetryRepr> {
@@ -157,8 +194,16 @@ fn accounted(frames: &[Framed<KissFrame>], st: &FramerStats) -> bool {
     st.bytes_in == framed + st.bytes_skipped && st.frames_accepted == frames.len() as u64
 }
 
+/// 256 cases by default (keeps the suite fast); `PROPTEST_CASES=N` for a deeper search.
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(256)
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(ProptestConfig::with_cases(cases()))]
 
     /// emit -> new_checked -> parse gives the same repr back, for any field values.
     #[test]
@@ -184,9 +229,21 @@ proptest! {
         frames in proptest::collection::vec(plausible_repr(), 0..30),
         noise in proptest::collection::vec(any::<u8>(), 0..40),
         noise_at in 0usize..300,
+        info_at in proptest::option::of(0usize..30),
         cuts in proptest::collection::vec(0usize..70, 0..12),
     ) {
         let mut bytes = encode(&frames);
+        if let Some(k) = info_at {
+            // A KISS v2 info frame at a frame boundary (rule R3 in the chunked path too).
+            let info = firmware_core::wire::kiss::info::InfoRepr::KissV2 {
+                serial: [7; 12], firmware_version: 100, sub_version: b'a', esc_type: 0,
+                rotation_reversed: false, mode_3d: false, reserved: [0, 0],
+            };
+            let mut ib = [0u8; 21];
+            info.emit(&mut ib).unwrap();
+            let at = (10 * k).min(bytes.len());
+            bytes.splice(at..at, ib);
+        }
         let at = noise_at.min(bytes.len());
         bytes.splice(at..at, noise);
         let a = by_push(&bytes);
@@ -253,6 +310,36 @@ proptest! {
         prop_assert_eq!(st.checksum_errors, hit.len() as u64);
         prop_assert_eq!(out.len(), frames.len() - hit.len());
     }
+}
+
+#[test]
+fn am32_signed_temperature_through_the_decoder() {
+    use firmware_core::stream::kiss::TemperatureEncoding;
+    // §2 table: AM32 sends the temperature as a signed byte. −5 °C = 0xFB.
+    let r = TelemetryRepr {
+        temperature_raw: 0xFB,
+        voltage_raw: 1600,
+        current_raw: 0xFFFF, // saturated: invalid (§9 item 2)
+        consumption_mah: 1,
+        erpm_div100: 10,
+    };
+    let mut bytes = vec![0u8; 20];
+    r.emit(&mut bytes[..10]).unwrap();
+    r.emit(&mut bytes[10..]).unwrap();
+    let mut am32 = KissDecoder::new(0, MotorConfig::default())
+        .with_temperature_encoding(TemperatureEncoding::Signed);
+    let mut out = Vec::new();
+    am32.feed(&bytes, &mut |s| out.push(s));
+    am32.flush(&mut |s| out.push(s));
+    assert_eq!(out.len(), 2);
+    assert_eq!(out[0].temperature_c, Some(-5.0));
+    assert_eq!(out[0].current_a, None);
+    assert!(close(out[0].voltage_v, 16.0));
+    let mut kiss = KissDecoder::new(0, MotorConfig::default());
+    let mut out = Vec::new();
+    kiss.feed(&bytes, &mut |s| out.push(s));
+    kiss.flush(&mut |s| out.push(s));
+    assert_eq!(out[0].temperature_c, Some(251.0)); // the unsigned reading of the same byte
 }
 
 #[test]

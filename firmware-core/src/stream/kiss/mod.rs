@@ -19,17 +19,21 @@
 //! * **R1b period memory.** After losing lock at boundary `b` (R4), a candidate starting at
 //!   `b + 10·k` with `10·k ≤ PHASE_HOLD` ([`PHASE_HOLD`] = 60 bytes) is accepted without
 //!   confirmation and restores the lock; a window at such an expected position that is not a
-//!   candidate counts like R4 (`checksum_errors` or `frames_rejected`). An isolated corrupted frame then costs only itself,
-//!   even when the frame after it is corrupted too. (The price: inside noise, a phase-aligned
-//!   window that passes CRC and plausibility is accepted, about once per 40,000 windows.)
+//!   candidate counts like R4 (`checksum_errors` or `frames_rejected`). A corrupted frame then
+//!   costs only itself, even when the frame after it is corrupted too. (The price: inside
+//!   noise, a phase-aligned window that passes CRC and plausibility is accepted; for uniform
+//!   random bytes that is 1/256 × 0.0066 ≈ one window in 39,000.)
 //! * **R2 locked.** In lock, the window at the expected boundary is accepted at once when it
 //!   is a candidate.
 //! * **R3 info frames.** When the window at a locked boundary is not a candidate, the bytes
 //!   from that boundary are tried as a KISS v1 (15 bytes, byte 12 ∉ {254, 255}), KISS v2
 //!   (21 bytes, byte 12 = 255) or AM32 (49 bytes) info frame, in that order. An info frame
 //!   needs its CRC and a confirmation: a telemetry candidate right after it, or the end of the
-//!   burst (idle gap or end of input) exactly at its end. Info frames are never looked for
-//!   while hunting (a 15-byte CRC-8 alone would match noise once in 256 windows).
+//!   burst (idle gap or end of input) exactly at its end. Telemetry takes precedence: the
+//!   info frame is refused when a confirmed telemetry pair (candidates at `p` and `p + 10`)
+//!   starts inside it, so noise followed by clean frames is never swallowed by a chance CRC
+//!   match of a 49-byte window. Info frames are never looked for while hunting (a CRC-8 alone
+//!   would match noise once in 256 windows).
 //! * **R4 loss of lock.** When neither R2 nor R3 applies, the failure counts as
 //!   `checksum_errors` (CRC mismatch) or `frames_rejected` (CRC good, implausible), the lock is
 //!   dropped and hunting (R1) restarts one byte after the failed boundary, over the bytes
@@ -42,6 +46,11 @@
 //!   its confirmation is accepted when it ends exactly at the end of the burst; other leftover
 //!   bytes count as skipped. After [`Framer::flush`] the framer hunts again (R1).
 //!
+//! What the property tests in `tests/kiss.rs` show (stated exactly there): noise of any
+//! content and length up to 150 bytes between clean frames costs at most the first clean
+//! frame after it; up to three bit errors cost exactly the frames they hit, each counted as
+//! a checksum error; chunking never changes frames or counters.
+//!
 //! # Bounded state and delivery
 //! The framer buffers at most [`BUF_CAP`] bytes (enough for an AM32 info frame plus its
 //! confirmation) and queues at most [`QUEUE_CAP`] frames. `push` returns one frame per call;
@@ -51,9 +60,10 @@
 //! same frames and counters as pushing byte by byte.
 //!
 //! # Fast path
-//! `feed` decodes locked, back-to-back telemetry straight from the input slice, four frames
-//! at a time (four independent CRC-8 chains through the 256-entry table), without copying.
+//! `feed` decodes locked, back-to-back telemetry straight from the input slice, eight frames
+//! at a time (eight independent CRC-8 chains through the 256-entry table), without copying.
 //! It falls back to the byte-wise state machine at the first window that is not a candidate.
+//! Measured by `cargo bench -p firmware-core --bench decode`.
 //!
 //! No-panic contract: no indexing can go out of bounds, counters saturate, and any input
 //! sequence leaves the framer in a valid state.
@@ -241,20 +251,16 @@ impl KissFramer {
 
     fn append(&mut self, byte: u8, time: f64) {
         if self.end == BUF_CAP {
-            if self.start > 0 {
-                self.buf.copy_within(self.start..self.end, 0);
-                self.times.copy_within(self.start..self.end, 0);
-                self.end -= self.start;
-                self.start = 0;
-            } else {
-                // Full buffer of undecided bytes (cannot happen: decisions need ≤ 59 bytes).
+            if self.start == 0 {
+                // A full buffer of undecided bytes cannot happen (every decision is reached
+                // within 59 bytes); should it, drop the oldest byte and hunt, staying bounded.
                 self.locked = false;
                 self.skip(1);
-                self.buf.copy_within(self.start..self.end, 0);
-                self.times.copy_within(self.start..self.end, 0);
-                self.end -= self.start;
-                self.start = 0;
             }
+            self.buf.copy_within(self.start..self.end, 0);
+            self.times.copy_within(self.start..self.end, 0);
+            self.end -= self.start;
+            self.start = 0;
         }
         if let (Some(b), Some(t)) = (self.buf.get_mut(self.end), self.times.get_mut(self.end)) {
             *b = byte;
@@ -292,6 +298,9 @@ impl KissFramer {
             else {
                 continue;
             };
+            if self.telemetry_pair_inside(l) {
+                continue;
+            }
             if n >= l + TELEMETRY_LEN {
                 match self.window::<TELEMETRY_LEN>(l).map(candidate) {
                     Some(Ok(_)) => return InfoOutcome::Found(repr),
@@ -307,6 +316,20 @@ impl KissFramer {
             return InfoOutcome::NeedMore;
         }
         InfoOutcome::NotInfo
+    }
+
+    /// Whether a confirmed telemetry pair (candidates at `p` and `p + 10`) starts at some
+    /// `p` in `1..=l - 10`, i.e. inside an info frame of length `l` at the boundary (R3:
+    /// telemetry takes precedence over an info frame, whose CRC-8 alone matches 1 in 256).
+    fn telemetry_pair_inside(&self, l: usize) -> bool {
+        (1..=l.saturating_sub(TELEMETRY_LEN)).any(|p| {
+            matches!(self.window::<TELEMETRY_LEN>(p).map(candidate), Some(Ok(_)))
+                && matches!(
+                    self.window::<TELEMETRY_LEN>(p + TELEMETRY_LEN)
+                        .map(candidate),
+                    Some(Ok(_))
+                )
+        })
     }
 
     /// Run the rules over the buffered bytes as far as they allow.

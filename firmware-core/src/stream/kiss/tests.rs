@@ -149,6 +149,23 @@ fn r3_info_frames_at_a_locked_boundary() {
     assert_eq!(st.checksum_errors, 0);
     assert_eq!(st.bytes_skipped, 0);
 
+    // KISS v1 (15 bytes, byte 12 = firmware version) between telemetry frames.
+    let v1 = InfoRepr::KissV1 {
+        serial: *b"V1-SERIAL-01",
+        firmware_version: 102,
+        sub_version: 3,
+        esc_type: 1,
+    };
+    let mut v1b = [0u8; 15];
+    v1.emit(&mut v1b).unwrap();
+    let (frames, st) = run(&cat(&[&F[0], &F[1], &v1b, &F[2], &F[3]]), None);
+    assert_eq!(
+        frames.iter().map(|f| f.offset).collect::<Vec<_>>(),
+        [0, 10, 20, 35, 45]
+    );
+    assert_eq!(frames[2].frame, KissFrame::Info(v1));
+    assert_eq!(st.checksum_errors, 0);
+
     // An info frame ending exactly at the end of input is accepted (R6 confirmation).
     let (frames, _) = run(&cat(&[&F[0], &F[1], &info]), None);
     assert_eq!(frames.len(), 3);
@@ -161,6 +178,34 @@ fn r3_info_frames_at_a_locked_boundary() {
         [21, 31]
     );
     assert_eq!(st.bytes_skipped, 21);
+}
+
+#[test]
+fn r3_telemetry_takes_precedence_over_an_info_crc_match() {
+    // Found by the noise property test: after a locked boundary, 9 noise bytes + 4 frames are
+    // exactly 49 bytes whose CRC-8 happens to match, i.e. an "AM32 info frame" ending at end
+    // of input. The confirmed telemetry pair inside it wins.
+    let r = crate::wire::kiss::TelemetryRepr {
+        voltage_raw: 300,
+        ..Default::default()
+    };
+    let mut f = [0u8; 10];
+    r.emit(&mut f).unwrap();
+    let noise = [185u8, 56, 70, 241, 95, 177, 224, 141, 88];
+    let bytes = cat(&[&f, &f, &noise, &f, &f, &f, &f]);
+    // The premise: bytes 20..69 do carry a valid 49-byte CRC.
+    assert_eq!(crate::checksum::crc8_07(&bytes[20..68]), bytes[68]);
+    let (frames, st) = run(&bytes, None);
+    assert_eq!(
+        frames.iter().map(|f| f.offset).collect::<Vec<_>>(),
+        [0, 10, 29, 39, 49, 59]
+    );
+    assert!(
+        frames
+            .iter()
+            .all(|f| matches!(f.frame, KissFrame::Telemetry(_)))
+    );
+    assert_eq!(st.bytes_skipped, 9);
 }
 
 #[test]
