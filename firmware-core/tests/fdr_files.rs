@@ -130,9 +130,11 @@ fn t600_1_fdr() {
     assert_eq!(s.erpm, None);
     assert_eq!(s.voltage_v, Some(42.82));
     assert_eq!(s.current_a, Some(19.40));
-    // Temp1*10 is 0 with no sentinel anywhere: read with the default unit (°F) → -17.8 °C.
+    // Temp*10 are 0 with no sentinel anywhere (no probes): the unit is unknown, so the default
+    // (DetectOnly) reports no temperature.
     assert_eq!(d.decoder.detected_temp_unit(), None);
-    assert!((s.temperature_c.unwrap() - (0.0 - 32.0) * 5.0 / 9.0).abs() < 1e-12);
+    assert_eq!(d.decoder.temp_unit(), None);
+    assert_eq!(s.temperature_c, None);
     assert_eq!(s.throttle, Some(0.0));
     assert_eq!(s.speed_mps, Some(0.0));
     let s2 = d
@@ -168,15 +170,24 @@ fn t600_1_options() {
     assert_eq!(d.samples[0].temperature_c, Some(0.0));
     assert_eq!(d.samples[0].speed_mps, None);
     assert_eq!(d.samples[0].throttle, None);
-    // DetectOnly: t600-1.fdr has no sentinel (Temp*10 are all 0), so no temperatures at all;
-    // multi-session-2.fdr has the °C sentinel on row 0, so every row has one.
+    // Auto { default: °F }: t600-1.fdr has no sentinel, so Temp1 = 0 is read as 0 °F
+    // = -17.8 °C on every row.
     let o = FdrOptions {
-        temp_unit: TempUnitSetting::DetectOnly,
+        temp_unit: TempUnitSetting::Auto {
+            default: TempUnit::Fahrenheit,
+        },
         ..FdrOptions::default()
     };
     let d = decode_with(&bytes, o);
-    assert!(d.samples.iter().all(|s| s.temperature_c.is_none()));
-    let d = decode_with(&read_log("multi-session-2.fdr"), o);
+    assert!(
+        d.samples
+            .iter()
+            .filter(|s| s.channel == 0)
+            .all(|s| (s.temperature_c.unwrap() + 160.0 / 9.0).abs() < 1e-12)
+    );
+    // Default (DetectOnly): multi-session-2.fdr has the °C sentinel on row 0, so every row
+    // has a temperature.
+    let d = decode_with(&read_log("multi-session-2.fdr"), FdrOptions::default());
     assert!(
         d.samples
             .iter()

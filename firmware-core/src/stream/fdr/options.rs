@@ -66,9 +66,10 @@ impl SpeedUnit {
 /// Settings of [`super::FdrDecoder`]. [`Default`] gives the documented defaults.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FdrOptions {
-    /// Temperature unit. Default: `Auto { default: Fahrenheit }`. The Fahrenheit fallback is
-    /// an assumption (the eLogger manuals quote probe ranges in °F); the file does not say,
-    /// so set `Fixed` when you know the software setting and the file has no sentinel.
+    /// Temperature unit. Default: [`TempUnitSetting::DetectOnly`]: the unit is not in the file
+    /// (§1.5 pitfall 4), so temperatures are reported only once a "no sensor" sentinel has
+    /// told it (real files with a free probe input carry one from row 0). Set `Fixed` when you
+    /// know the software setting, or `Auto { default }` to guess a unit until a sentinel shows.
     pub temp_unit: TempUnitSetting,
     /// Probe (1..=3) that feeds `Sample::temperature_c`. Default 1 (`Temp1*10`).
     pub temperature_probe: u8,
@@ -95,9 +96,7 @@ pub struct FdrOptions {
 impl Default for FdrOptions {
     fn default() -> Self {
         FdrOptions {
-            temp_unit: TempUnitSetting::Auto {
-                default: TempUnit::Fahrenheit,
-            },
+            temp_unit: TempUnitSetting::DetectOnly,
             temperature_probe: 1,
             speed_source: SpeedSource::Airspeed,
             speed_unit: SpeedUnit::Mph,
