@@ -183,12 +183,12 @@ fn decoder_maps_every_reply_to_a_sample() {
     assert_eq!(old.voltage_v, Some(23.9));
     assert_eq!(old.current_a, Some(0.06));
     assert_eq!(old.temperature_c, Some(27.6));
-    assert!(close(old.consumption_mah, 1.1));
+    assert_eq!(old.consumption_mah, Some(1.1));
     assert_eq!(old.throttle, Some(0.272));
     let new = &samples[1];
     assert_eq!((new.erpm, new.rpm), (Some(35_000.0), Some(5_000.0)));
     assert_eq!(new.temperature_c, Some(35.2));
-    assert!(close(new.consumption_mah, 123.4));
+    assert_eq!(new.consumption_mah, Some(123.4));
     let sel = &samples[2];
     assert_eq!(
         (sel.erpm, sel.voltage_v, sel.current_a),

@@ -292,7 +292,7 @@ impl Mapper {
         s.voltage_v = v.v_in_v();
         s.current_a = v.current_in_a();
         s.temperature_c = v.temp_fet_c();
-        s.consumption_mah = v.amp_hours().map(|ah| ah * 1000.0);
+        s.consumption_mah = v.consumption_mah();
         s.throttle = v.duty().map(f64::abs);
         Some(s)
     }

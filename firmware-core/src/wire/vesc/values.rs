@@ -342,6 +342,10 @@ impl Values {
     pub fn amp_hours(&self) -> Option<f64> {
         scaled(self.amp_hours_x1e4, 1e4)
     }
+    /// Charge drawn, mAh (Ah × 10⁴ / 10, so the decimal value comes out exactly).
+    pub fn consumption_mah(&self) -> Option<f64> {
+        scaled(self.amp_hours_x1e4, 10.0)
+    }
     /// Energy drawn, Wh.
     pub fn watt_hours(&self) -> Option<f64> {
         scaled(self.watt_hours_x1e4, 1e4)
