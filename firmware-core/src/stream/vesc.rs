@@ -4,7 +4,10 @@
 //! ## Resync rules (the firmware's `packet_process_byte`, followed exactly)
 //! 1. Bytes are buffered; at the oldest buffered byte the framer checks, in this order: start
 //!    byte (02/03/04), length (non-zero, shortest form, at most [`MAX_PAYLOAD_LEN`]), and once
-//!    every byte of the candidate is there, stop byte 03 and CRC-16/XMODEM.
+//!    every byte of the candidate is there, stop byte 03 and CRC-16/XMODEM. Until then the
+//!    candidate is not looked at again (the firmware's `bytes_left`), so a corrupted length
+//!    byte claiming up to 512 bytes holds the packets behind it back until that many bytes
+//!    have arrived (≤ 518 bytes, 45 ms at 115200 baud), exactly as in the firmware.
 //! 2. Whenever one of these checks fails the framer advances by **one** byte (counted in
 //!    `bytes_skipped`) and retries at the next offset, so a packet that starts inside a
 //!    rejected candidate (for example after a corrupted length byte) is still found.
@@ -19,6 +22,8 @@
 //!    still waiting for bytes as failed: it skips one byte and keeps looking (so a packet inside
 //!    an unfinished candidate with a corrupted long length is still returned); the bytes of a
 //!    partial packet end up counted as skipped.
+//! 6. [`Framer::feed`] gives the same frames, offsets and counters as pushing byte by byte (it
+//!    only copies a candidate's awaited bytes and skips non-start bytes in bulk).
 //!
 //! Memory is bounded: one buffer of the longest packet the firmware accepts by default
 //! (`PACKET_MAX_PL_LEN` = 512 payload bytes, so 16-bit-length packets up to 518 bytes) plus one
