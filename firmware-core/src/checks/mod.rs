@@ -27,7 +27,10 @@
 
 mod tables;
 
-pub use tables::{PredictionTable, StabilityTable, TABLE_LEN, TableError};
+pub use tables::{
+    Prediction, PredictionTable, REASON_OUTSIDE_TABLE, STAB_LEN, StabilityPoint, StabilityTable,
+    TABLE_LEN, TableError,
+};
 
 use crate::drag::{DragPoint, MAX_MOTORS};
 use crate::sample::Sample;

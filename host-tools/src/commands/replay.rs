@@ -54,6 +54,10 @@ pub struct Args {
     /// Segments CSV: one line per steady segment.
     #[arg(long)]
     segments: Option<PathBuf>,
+    /// Checks CSV: one line per flag transition of the on-the-fly checks (needs --vehicle
+    /// with a [hull]; the flags also go to MCAP /checks).
+    #[arg(long, value_name = "CSV")]
+    checks: Option<PathBuf>,
     /// Time-base row spacing, s.
     #[arg(long, default_value_t = 0.1)]
     dt: f64,
@@ -177,7 +181,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let result = replay::replay(&config, &outputs, &mut |done, _| bar.set_position(done));
+    let channels: Vec<u8> = config.motors.iter().map(|m| m.channel).collect();
+    let mut checks = wigbench::checks::report::runner_for(
+        vehicle.as_ref(),
+        &channels,
+        config.mfactor,
+        args.checks.is_some(),
+    )?;
+    let result = replay::replay_checked(&config, &outputs, checks.as_mut(), &mut |done, _| {
+        bar.set_position(done)
+    });
     bar.finish_and_clear();
     let summary = result?;
 
@@ -211,6 +224,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     println!("{} steady segments:", summary.segments.len());
     print!("{}", replay::output::summary_table(&summary.segments));
+    if let Some(c) = &checks {
+        wigbench::checks::report::print_report(c, &summary.segments, args.checks.as_deref())?;
+    }
     if let Some(p) = &outputs.mcap {
         println!("wrote {} ({} messages)", p.display(), summary.mcap_messages);
     }

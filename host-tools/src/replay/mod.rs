@@ -282,6 +282,7 @@ struct Sinks {
     gps_topic: Option<ChannelId>,
     drag_topic: Option<ChannelId>,
     segment_topic: Option<ChannelId>,
+    checks_topic: Option<ChannelId>,
     rows_csv: Option<CsvOut>,
     segments_csv: Option<CsvOut>,
     channels: Vec<u8>,
@@ -350,6 +351,20 @@ impl Sinks {
         Ok(())
     }
 
+    fn check(&mut self, t: Option<crate::checks::Transition>) -> Result<(), ReplayError> {
+        let (Some(t), Some(rec)) = (t, self.mcap.as_mut()) else {
+            return Ok(());
+        };
+        let id = match self.checks_topic {
+            Some(id) => id,
+            None => *self
+                .checks_topic
+                .insert(rec.channel("/checks", &crate::checks::CHECKS_SCHEMA)?),
+        };
+        rec.write(id, t.time_s, &crate::checks::CheckMessage::from(&t))?;
+        Ok(())
+    }
+
     fn finish(self) -> Result<(u64, u64, Vec<Segment>), ReplayError> {
         let mut messages = 0;
         if let Some(rec) = self.mcap {
@@ -406,6 +421,17 @@ pub fn replay(
     outputs: &Outputs,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<ReplaySummary, ReplayError> {
+    replay_checked(config, outputs, None, progress)
+}
+
+/// [`replay`] with the on-the-fly checks ([`crate::checks`]): every sample, every row and the
+/// framer counters feed `checks`; its transitions go to MCAP `/checks`.
+pub fn replay_checked(
+    config: &ReplayConfig,
+    outputs: &Outputs,
+    mut checks: Option<&mut crate::checks::CheckRunner>,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<ReplaySummary, ReplayError> {
     config.check()?;
     let channels: Vec<u8> = config.motors.iter().map(|m| m.channel).collect();
     let mut merger = Merger::new(open_inputs(config)?);
@@ -416,6 +442,7 @@ pub fn replay(
         gps_topic: None,
         drag_topic: None,
         segment_topic: None,
+        checks_topic: None,
         rows_csv: outputs
             .csv
             .as_deref()
@@ -447,8 +474,14 @@ pub fn replay(
     let mut samples = 0u64;
     let mut first_error: Option<ReplayError> = None;
     // Rows and segments come out of callbacks; keep the first write error.
-    let on_row = |row: Row, sinks: &mut Sinks, det: &mut SteadyDetector| {
+    let on_row = |row: Row,
+                  sinks: &mut Sinks,
+                  det: &mut SteadyDetector,
+                  checks: &mut Option<&mut crate::checks::CheckRunner>| {
         let mut err = sinks.row(&row).err();
+        if let Some(c) = checks.as_deref_mut() {
+            err = err.or(sinks.check(c.on_row(&row)).err());
+        }
         det.push(row, &mut |seg| {
             if let Err(e) = sinks.segment(seg) {
                 err.get_or_insert(e);
@@ -465,8 +498,20 @@ pub fn replay(
                 break;
             }
         };
-        let Some((_, sample)) = next else { break };
+        let Some((input, sample)) = next else { break };
         samples += 1;
+        if let Some(c) = checks.as_deref_mut() {
+            let mut r = sinks.check(c.on_sample(&sample));
+            if merger.inputs[input].merged % 256 == 0 {
+                let stats = merger.inputs[input].report().stats;
+                let t = sample.time_s.unwrap_or(0.0);
+                r = r.and(sinks.check(c.on_stats(t, config.inputs[input].channel, &stats)));
+            }
+            if let Err(e) = r {
+                first_error = Some(e);
+                break;
+            }
+        }
         if samples % 8192 == 0 {
             progress(merger.file_bytes_read(), total);
         }
@@ -477,7 +522,7 @@ pub fn replay(
         let mut err = None;
         resampler.push(&sample, &mut |row| {
             if err.is_none() {
-                err = on_row(row, &mut sinks, &mut detector);
+                err = on_row(row, &mut sinks, &mut detector, &mut checks);
             }
         });
         if let Some(e) = err {
@@ -488,7 +533,7 @@ pub fn replay(
     let mut err = None;
     resampler.finish(&mut |row| {
         if err.is_none() {
-            err = on_row(row, &mut sinks, &mut detector);
+            err = on_row(row, &mut sinks, &mut detector, &mut checks);
         }
     });
     detector.finish(&mut |seg| {
@@ -496,6 +541,16 @@ pub fn replay(
             err.get_or_insert(e);
         }
     });
+    if let Some(c) = checks.as_deref_mut() {
+        // Final framer counters of every input, at the last time seen.
+        let t = c.last_time_s();
+        for (i, input) in merger.inputs.iter().enumerate() {
+            let t = c.on_stats(t, config.inputs[i].channel, &input.report().stats);
+            if let Err(e) = sinks.check(t) {
+                err.get_or_insert(e);
+            }
+        }
+    }
     progress(merger.file_bytes_read(), total);
     let finished = sinks.finish();
     if let Some(e) = first_error.or(err) {

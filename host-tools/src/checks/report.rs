@@ -1,0 +1,95 @@
+//! What the `replay` / `ingest` / `validate` commands need from the checks: build a runner
+//! from the vehicle file, print the flags (summary and per segment), write the checks CSV.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use super::ChecksError;
+use super::output::ChecksCsv;
+use super::runner::CheckRunner;
+use super::tables::{BuiltTables, build_tables};
+use crate::replay::segments::Segment;
+use crate::vehicle::Vehicle;
+
+/// A runner for `vehicle` when it has a `[hull]` (the prediction needs one). Without a
+/// vehicle or a hull: `None`, or an error when the user asked for a checks output
+/// (`required`).
+pub fn runner_for(
+    vehicle: Option<&Vehicle>,
+    channels: &[u8],
+    mfactor: f64,
+    required: bool,
+) -> Result<Option<CheckRunner>, ChecksError> {
+    let Some(v) = vehicle else {
+        if required {
+            return Err(ChecksError::Table(
+                "--checks needs --vehicle (the checks are built from the vehicle's [hull])".into(),
+            ));
+        }
+        return Ok(None);
+    };
+    if !required && v.section::<toml::Value>("hull")?.is_none() {
+        return Ok(None);
+    }
+    let tables = build_tables(v, channels)?;
+    Ok(Some(CheckRunner::new(&tables, mfactor)))
+}
+
+/// The table report: memory and the tables' sources and points.
+pub fn format_tables(t: &BuiltTables) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "checker tables: {} speed points ({}), {} heights ({}); fixed-size storage {} bytes \
+         (PredictionTable {} B, StabilityTable {} B)",
+        t.prediction.len(),
+        t.aero_source,
+        t.stability_rows.len(),
+        t.stability_source,
+        BuiltTables::memory_bytes(),
+        core::mem::size_of::<firmware_core::checks::PredictionTable>(),
+        core::mem::size_of::<firmware_core::checks::StabilityTable>(),
+    );
+    o
+}
+
+/// Flags active in a segment, as text.
+pub fn segment_flags(c: &CheckRunner, s: &Segment) -> String {
+    let v: Vec<&str> = c.flags_between(s.start_s, s.end_s).names().collect();
+    if v.is_empty() {
+        "none".into()
+    } else {
+        v.join(", ")
+    }
+}
+
+/// Print the checks summary and the flags of every segment; write the CSV if asked.
+pub fn print_report(
+    c: &CheckRunner,
+    segments: &[Segment],
+    csv: Option<&Path>,
+) -> Result<(), ChecksError> {
+    println!("{}", c.summary());
+    for (i, s) in segments.iter().enumerate() {
+        println!(
+            "  segment {} ({:.1}-{:.1} s): flags {}",
+            i + 1,
+            s.start_s,
+            s.end_s,
+            segment_flags(c, s)
+        );
+    }
+    if let Some(p) = csv {
+        let mut out = ChecksCsv::create(p)?;
+        for t in c.transitions() {
+            out.write(t)?;
+        }
+        out.finish()?;
+        println!(
+            "wrote {} ({} transitions)",
+            p.display(),
+            c.transitions().len()
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,250 @@
+//! Feeding the [`Checker`] from the host streams and turning its flags into transitions.
+//!
+//! * [`CheckRunner::on_sample`]: every decoded sample (ESC temperature, voltage, frozen and
+//!   stale RPM);
+//! * [`CheckRunner::on_stats`]: the framer counters of an input (checksum failure rate);
+//! * [`CheckRunner::on_row`]: every replay time-base row with a drag value. The row is
+//!   **mapped to a [`DragPoint`]** (RPM and thrust per motor, total thrust, drag, speed, the
+//!   extrapolation flag), so the checks see exactly the drag the replay writes; the live
+//!   ingest path, which has no rows, uses [`CheckRunner::on_sample_with_drag`], which keeps a
+//!   [`DragEstimator`] (hold-last, the firmware's estimate) and evaluates it at each sample.
+//!   The measured drag's standard uncertainty is the 95 % prediction half-width / 1.96
+//!   (0 when the calibration has no fit uncertainty: then the band is the prediction's own
+//!   `drag_band_k · prediction_rel_u`).
+//!
+//! A [`Transition`] is returned whenever the set of active flags changes, or the reason of
+//! `speed_out_of_range` changes while it is active. Every transition is also kept (they are
+//! rare) so that [`CheckRunner::flags_between`] can list the flags of a segment.
+
+use firmware_core::calibration::{Calibration, ThrustFlags};
+use firmware_core::checks::{Checker, Flags};
+use firmware_core::drag::{DragConfig, DragEstimator, DragPoint, MAX_MOTORS};
+use firmware_core::sample::Sample;
+use firmware_core::stream::FramerStats;
+
+use super::tables::{BuiltTables, reason_names};
+use crate::replay::resample::Row;
+
+/// Coverage factor that turns a 95 % half-width into a standard uncertainty.
+pub const K95: f64 = 1.96;
+
+/// A change of the active flags.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Transition {
+    /// Time of the sample or row that caused it, s.
+    pub time_s: f64,
+    /// Flags active after it.
+    pub active: Flags,
+    /// Flags that became active.
+    pub raised: Flags,
+    /// Flags that were cleared.
+    pub cleared: Flags,
+    /// Savitsky reason bits while `speed_out_of_range` is active (0 otherwise).
+    pub reason: u16,
+}
+
+impl Transition {
+    /// Names of the active flags.
+    pub fn active_names(&self) -> Vec<&'static str> {
+        self.active.names().collect()
+    }
+    /// Names of the reason bits.
+    pub fn reason_names(&self) -> Vec<&'static str> {
+        reason_names(self.reason)
+    }
+}
+
+/// The runner (see the module docs).
+#[derive(Debug, Clone)]
+pub struct CheckRunner {
+    checker: Checker,
+    estimator: Option<DragEstimator>,
+    mfactor: f64,
+    motors: usize,
+    channels: [u8; MAX_MOTORS],
+    active: Flags,
+    reason: u16,
+    last_time_s: f64,
+    ever: Flags,
+    transitions: Vec<Transition>,
+}
+
+impl CheckRunner {
+    /// A runner over built tables; `mfactor` converts the rows' thrust uncertainty to drag.
+    pub fn new(tables: &BuiltTables, mfactor: f64) -> CheckRunner {
+        CheckRunner {
+            checker: Checker::new(
+                tables.config,
+                tables.prediction.clone(),
+                tables.stability.clone(),
+            ),
+            estimator: None,
+            mfactor,
+            motors: tables.config.motors,
+            channels: tables.config.channels,
+            active: Flags::NONE,
+            reason: 0,
+            last_time_s: 0.0,
+            ever: Flags::NONE,
+            transitions: Vec::new(),
+        }
+    }
+
+    /// Also estimate drag from the samples themselves (live ingest: no rows), hold-last with
+    /// `max_age_s`, thrust from `calibration`.
+    pub fn with_estimator(mut self, calibration: Calibration, max_age_s: f64) -> CheckRunner {
+        if let Some(mut cfg) = DragConfig::sequential(self.motors, self.mfactor, max_age_s) {
+            cfg.channels = self.channels;
+            self.estimator = Some(DragEstimator::new(cfg, calibration));
+        }
+        self
+    }
+
+    /// Flags active now.
+    pub fn active(&self) -> Flags {
+        self.active
+    }
+
+    /// Every flag that was active at some time.
+    pub fn ever(&self) -> Flags {
+        self.ever
+    }
+
+    /// Time of the last sample, row or counter update seen, s.
+    pub fn last_time_s(&self) -> f64 {
+        self.last_time_s
+    }
+
+    /// The transitions so far.
+    pub fn transitions(&self) -> &[Transition] {
+        &self.transitions
+    }
+
+    fn update(&mut self, time_s: f64, now: Flags) -> Option<Transition> {
+        if time_s.is_finite() {
+            self.last_time_s = time_s;
+        }
+        let reason = if now.contains(Flags::SPEED_OUT_OF_RANGE) {
+            self.checker.speed_reason()
+        } else {
+            0
+        };
+        if now == self.active && reason == self.reason {
+            return None;
+        }
+        let t = Transition {
+            time_s: self.last_time_s,
+            active: now,
+            raised: Flags(now.0 & !self.active.0),
+            cleared: Flags(self.active.0 & !now.0),
+            reason,
+        };
+        self.active = now;
+        self.reason = reason;
+        self.ever = self.ever.union(now);
+        self.transitions.push(t);
+        Some(t)
+    }
+
+    /// One decoded sample.
+    pub fn on_sample(&mut self, s: &Sample) -> Option<Transition> {
+        let f = self.checker.on_sample(s);
+        self.update(s.time_s.unwrap_or(f64::NAN), f)
+    }
+
+    /// One decoded sample, plus the drag checks on the hold-last estimate at its time (when
+    /// built [`CheckRunner::with_estimator`] and every motor has a fresh RPM).
+    pub fn on_sample_with_drag(&mut self, s: &Sample) -> Option<Transition> {
+        let mut f = self.checker.on_sample(s);
+        if let (Some(e), Some(t)) = (self.estimator.as_mut(), s.time_s) {
+            e.update(s);
+            if let Some(p) = e.point_at(t) {
+                let u = p.drag_pi_n.map_or(0.0, |h| h / K95);
+                f = self.checker.on_drag(&p, u);
+            }
+        }
+        self.update(s.time_s.unwrap_or(f64::NAN), f)
+    }
+
+    /// Framer counters of the input on `channel`, at `time_s`.
+    pub fn on_stats(
+        &mut self,
+        time_s: f64,
+        channel: u8,
+        stats: &FramerStats,
+    ) -> Option<Transition> {
+        let f = self.checker.on_stats(channel, stats);
+        self.update(time_s, f)
+    }
+
+    /// One replay row (skipped when it has no drag).
+    pub fn on_row(&mut self, row: &Row) -> Option<Transition> {
+        let p = drag_point(row, self.mfactor)?;
+        let u = p.drag_pi_n.map_or(0.0, |h| h / K95);
+        let f = self.checker.on_drag(&p, u);
+        self.update(row.time_s, f)
+    }
+
+    /// One drag point with the standard uncertainty of its drag, N.
+    pub fn on_drag(&mut self, p: &DragPoint, drag_u_n: f64) -> Option<Transition> {
+        let f = self.checker.on_drag(p, drag_u_n);
+        self.update(p.time_s, f)
+    }
+
+    /// Union of the flags active at any time in `[start_s, end_s]`.
+    pub fn flags_between(&self, start_s: f64, end_s: f64) -> Flags {
+        let before = self
+            .transitions
+            .iter()
+            .take_while(|t| t.time_s <= start_s)
+            .last()
+            .map_or(Flags::NONE, |t| t.active);
+        self.transitions
+            .iter()
+            .filter(|t| t.time_s > start_s && t.time_s <= end_s)
+            .fold(before, |acc, t| acc.union(t.active))
+    }
+
+    /// One line: the flags raised during the run and the flags active at the end.
+    pub fn summary(&self) -> String {
+        let list = |f: Flags| {
+            let v: Vec<&str> = f.names().collect();
+            if v.is_empty() {
+                "none".to_owned()
+            } else {
+                v.join(", ")
+            }
+        };
+        format!(
+            "checks: {} transitions; raised during the run: {}; active at the end: {}",
+            self.transitions.len(),
+            list(self.ever),
+            list(self.active)
+        )
+    }
+}
+
+/// A replay row as a [`DragPoint`] (`None` without drag).
+pub fn drag_point(row: &Row, mfactor: f64) -> Option<DragPoint> {
+    let drag_n = row.drag_n?;
+    let mut p = DragPoint {
+        time_s: row.time_s,
+        rpm: [0.0; MAX_MOTORS],
+        thrust_n: [0.0; MAX_MOTORS],
+        total_thrust_n: row.thrust_total_n.unwrap_or(drag_n * mfactor),
+        drag_n,
+        drag_pi_n: row.thrust_total_pi_n.map(|u| u / mfactor),
+        speed_mps: row.speed.value,
+        flags: ThrustFlags {
+            extrapolated: row.extrapolated,
+            ..ThrustFlags::default()
+        },
+    };
+    for (i, b) in row.rpm.iter().take(MAX_MOTORS).enumerate() {
+        p.rpm[i] = b.value.unwrap_or(0.0);
+    }
+    for (i, t) in row.thrust.iter().take(MAX_MOTORS).enumerate() {
+        p.thrust_n[i] = t.map_or(0.0, |e| e.thrust_n);
+    }
+    Some(p)
+}

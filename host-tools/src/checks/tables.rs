@@ -1,0 +1,433 @@
+//! The table builder: a [`Vehicle`] → the fixed-size [`PredictionTable`] and
+//! [`StabilityTable`] of the [`Checker`](firmware_core::checks::Checker), built once.
+//!
+//! **Prediction vs speed** (`[checks]` `speed_step_mps`, default 0.5 m/s, up to
+//! `speed_max_mps`, default 16 m/s = 31 kn, above the thesis's fastest run of 28 kn; at most
+//! [`TABLE_LEN`] = 64 points; the first point is one step above zero, so a speed below it is
+//! "outside the table"):
+//! * aerodynamic lift and drag at the nominal height `nominal_h_over_c` and pitch
+//!   `trim_alpha_deg`: with a `[wing]` section from the VLM (`aero` crate, image method,
+//!   `L = ½ρV²S·C_L`, `D = ½ρV²S·C_D` with the profile drag at the section's Reynolds number);
+//!   **fallback** without `[wing]`: drag `½ρV²·(C_D·A)` from `[aero_drag]` (0 when absent) and
+//!   lift from the `[hull]` lift model (`lift_fraction` or `lift_takeoff_speed_mps`, 0 by
+//!   default). ρ_air from `[aero_drag]` `rho_air_kg_m3`, else 1.225 kg/m³;
+//! * Savitsky hydro drag of `[hull]` carrying `W − L` (and no aerodynamic pitching moment),
+//!   [`firmware_core::hydro::savitsky::solve`];
+//! * invalid-reason bits: **reason bit n = the Savitsky flag with discriminant n**
+//!   ([`firmware_core::hydro::Flag`], e.g. bit 0 `cv_below_range`, bit 3 `trim_below_range`,
+//!   bit 9 `no_equilibrium`, bit 12 `airborne`), only for the invalidating flags (the warnings
+//!   `pre_planing` and `multiple_equilibria` are left out), plus bit 15
+//!   [`REASON_OUTSIDE_TABLE`] (`outside_table`). [`reason_names`] gives the names.
+//!
+//! **Stability vs h/c** (at most 16 heights):
+//! * with `[stability]`: the SSM of `firmware_core::stability::margin` from the section's
+//!   derivative table at each of its heights; the worst mode level from the linear model of
+//!   `firmware_core::stability::model` at `mode_speed_mps` (the pair with the highest natural
+//!   frequency assessed as the short period with CAP, every other pair as a phugoid, in the
+//!   section's category; a real root in the right half-plane or a pair worse than the bands
+//!   is level 4 = below Level 3). If the model cannot be built, the level comes from the SSM
+//!   sign only (SSM > 0 → 1, else 4) and [`BuiltTables::stability_source`] says so;
+//! * without `[stability]` but with `[wing]`: SSM from VLM derivatives at h/c 0.06, 0.1, 0.2,
+//!   0.3, 0.5 (moments about the `[wing]` moment reference, which should be the CG); level
+//!   from the SSM sign only;
+//! * neither: an empty table (the stability checks stay off).
+
+use firmware_core::checks::{
+    CheckerConfig, PredictionTable, StabilityTable, TABLE_LEN, TableError,
+};
+use firmware_core::drag::MAX_MOTORS;
+use firmware_core::hydro::{AeroLoad, Flag};
+use firmware_core::stability::modes::{assess, n_alpha, oscillatory_pairs};
+use firmware_core::stability::{Category, Derivatives, Mode, Roots, Routh};
+use firmware_core::units;
+
+use super::ChecksError;
+use super::config::{ChecksSection, TableSettings};
+use crate::hydro::{AeroDragSection, HullParams};
+use crate::vehicle::Vehicle;
+
+pub use firmware_core::checks::REASON_OUTSIDE_TABLE;
+
+/// Names of the reason bits set in `bits` (see the module docs for the mapping).
+pub fn reason_names(bits: u16) -> Vec<&'static str> {
+    let mut v: Vec<&'static str> = Flag::ALL
+        .iter()
+        .filter(|f| bits & (1u16 << (**f as u8)) != 0)
+        .map(|f| f.name())
+        .collect();
+    if bits & REASON_OUTSIDE_TABLE != 0 {
+        v.push("outside_table");
+    }
+    v
+}
+
+/// The reason bits of a Savitsky result: its invalidating flags.
+pub fn reason_bits(flags: firmware_core::hydro::Flags) -> u16 {
+    flags
+        .iter()
+        .filter(|f| f.invalidating())
+        .fold(0u16, |acc, f| acc | (1u16 << (f as u8)))
+}
+
+/// One point of the prediction table, for the report.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct PredictionRow {
+    /// Speed, m/s.
+    pub speed_mps: f64,
+    /// Savitsky drag, N (0 when there is no equilibrium).
+    pub hydro_drag_n: f64,
+    /// Aerodynamic drag, N.
+    pub aero_drag_n: f64,
+    /// Aerodynamic lift, N.
+    pub aero_lift_n: f64,
+    /// Reason bits (0 = valid).
+    pub invalid_reason: u16,
+}
+
+/// The tables and the checker configuration built from a vehicle.
+#[derive(Debug, Clone)]
+pub struct BuiltTables {
+    /// Prediction vs speed.
+    pub prediction: PredictionTable,
+    /// Stability vs h/c.
+    pub stability: StabilityTable,
+    /// Checker configuration (thresholds, weight, motors, nominal h/c).
+    pub config: CheckerConfig,
+    /// The prediction points (as pushed), for reports.
+    pub rows: Vec<PredictionRow>,
+    /// The stability points `(h/c, SSM, worst level)`.
+    pub stability_rows: Vec<(f64, f64, u8)>,
+    /// Where the aerodynamic prediction came from.
+    pub aero_source: &'static str,
+    /// Where the stability table came from.
+    pub stability_source: &'static str,
+}
+
+impl BuiltTables {
+    /// Bytes of the fixed-size storage the firmware holds: both tables and the checker state.
+    pub fn memory_bytes() -> usize {
+        core::mem::size_of::<firmware_core::checks::Checker>()
+    }
+}
+
+fn table_err(what: &str, e: TableError) -> ChecksError {
+    ChecksError::Table(format!("{what}: {e:?}"))
+}
+
+/// Aerodynamic lift and drag at a speed.
+enum AeroModel {
+    Vlm { cl: f64, cd: f64, area_m2: f64 },
+    Fallback,
+}
+
+/// Build the tables of `v` for motors on `channels` (≤ 8).
+pub fn build_tables(v: &Vehicle, channels: &[u8]) -> Result<BuiltTables, ChecksError> {
+    let section = ChecksSection::from_vehicle(v)?;
+    let settings = section.settings();
+    let path = v.path.display().to_string();
+    let hull = HullParams::from_vehicle(v)
+        .and_then(|p| p.build())
+        .map_err(|source| ChecksError::Hull {
+            path: path.clone(),
+            source,
+        })?;
+    let aero_drag = AeroDragSection::from_vehicle(v).map_err(|source| ChecksError::Hull {
+        path: path.clone(),
+        source,
+    })?;
+    let rho_air = aero_drag.map_or(1.225, |a| a.rho_air_kg_m3);
+    let wing: Option<aero::config::WingSection> = v.section("wing")?;
+    let aircraft = match &wing {
+        Some(w) => Some(w.aircraft(None).map_err(|source| ChecksError::Aero {
+            path: path.clone(),
+            source,
+        })?),
+        None => None,
+    };
+    let model = match &aircraft {
+        Some(a) => {
+            let (res, _) = a
+                .sweep(
+                    &[settings.trim_alpha_deg],
+                    &[Some(settings.nominal_h_over_c)],
+                    aero::Method::Image,
+                )
+                .map_err(|source| ChecksError::Aero {
+                    path: path.clone(),
+                    source,
+                })?;
+            AeroModel::Vlm {
+                cl: res[0].cl,
+                cd: res[0].cd,
+                area_m2: a.area(),
+            }
+        }
+        None => AeroModel::Fallback,
+    };
+    let weight = hull.hull.weight_n;
+    let mut prediction = PredictionTable::default();
+    let mut rows = Vec::new();
+    let n = (settings.speed_max_mps / settings.speed_step_mps + 1e-9).floor() as usize;
+    for k in 1..=n.min(TABLE_LEN) {
+        let speed = k as f64 * settings.speed_step_mps;
+        let q = 0.5 * rho_air * speed * speed;
+        let (lift, drag) = match model {
+            AeroModel::Vlm { cl, cd, area_m2 } => (q * area_m2 * cl, q * area_m2 * cd),
+            AeroModel::Fallback => (
+                weight * hull.lift.fraction(speed),
+                aero_drag.map_or(0.0, |a| a.drag_n(speed)),
+            ),
+        };
+        let r = hull.solve_with(
+            speed,
+            AeroLoad {
+                lift_n: lift,
+                pitch_moment_nm: 0.0,
+            },
+        );
+        let row = PredictionRow {
+            speed_mps: speed,
+            hydro_drag_n: r.planing.map_or(0.0, |p| p.drag_n),
+            aero_drag_n: drag,
+            aero_lift_n: lift,
+            invalid_reason: reason_bits(r.flags),
+        };
+        prediction
+            .push(
+                row.speed_mps,
+                row.hydro_drag_n,
+                row.aero_drag_n,
+                row.aero_lift_n,
+                row.invalid_reason,
+            )
+            .map_err(|e| table_err("prediction table", e))?;
+        rows.push(row);
+    }
+    let (stability, stability_rows, stability_source) =
+        stability_table(v, &settings, aircraft.as_ref(), weight)?;
+    let mut ch = [0u8; MAX_MOTORS];
+    if channels.len() > MAX_MOTORS {
+        return Err(ChecksError::Table(format!(
+            "{} motors: the checker handles at most {MAX_MOTORS}",
+            channels.len()
+        )));
+    }
+    ch[..channels.len()].copy_from_slice(channels);
+    Ok(BuiltTables {
+        prediction,
+        stability,
+        config: CheckerConfig {
+            thresholds: section.thresholds(),
+            weight_n: weight,
+            motors: channels.len(),
+            channels: ch,
+            nominal_h_over_c: settings.nominal_h_over_c,
+        },
+        rows,
+        stability_rows,
+        aero_source: match model {
+            AeroModel::Vlm { .. } => "[wing] VLM at the nominal h/c and trim",
+            AeroModel::Fallback => "fallback: [aero_drag] drag area, [hull] lift model",
+        },
+        stability_source,
+    })
+}
+
+type StabilityBuild = (StabilityTable, Vec<(f64, f64, u8)>, &'static str);
+
+fn sign_level(ssm: f64) -> u8 {
+    if ssm > 0.0 { 1 } else { 4 }
+}
+
+fn stability_table(
+    v: &Vehicle,
+    settings: &TableSettings,
+    aircraft: Option<&aero::Aircraft>,
+    weight_n: f64,
+) -> Result<StabilityBuild, ChecksError> {
+    let mut table = StabilityTable::default();
+    let mut rows = Vec::new();
+    let has_stability = v.section::<toml::Value>("stability")?.is_some();
+    if has_stability {
+        let s =
+            crate::stability::model::section(v).map_err(|e| ChecksError::Table(e.to_string()))?;
+        let mut source = "[stability] SSM table, levels from the linear model";
+        for &h in &s.aero.table.h_over_c {
+            let row = s
+                .aero
+                .table
+                .at(h)
+                .map_err(|m| ChecksError::Vehicle(v.section_error("stability", &m)))?;
+            let d = Derivatives {
+                cl_alpha: row.cl_alpha_per_deg,
+                cm_alpha: row.cm_alpha_per_deg,
+                cl_h: row.cl_h,
+                cm_h: row.cm_h,
+            };
+            let ssm = d
+                .static_margin()
+                .map_err(|e| ChecksError::Table(format!("[stability] at h/c {h}: {e}")))?
+                .ssm;
+            let level = match mode_level(v, &s, settings.mode_speed_mps, h, weight_n) {
+                Some(l) => l,
+                None => {
+                    source = "[stability] SSM table, level from the SSM sign only (model failed)";
+                    sign_level(ssm)
+                }
+            };
+            table
+                .push(h, ssm, level)
+                .map_err(|e| table_err("stability table", e))?;
+            rows.push((h, ssm, level));
+        }
+        return Ok((table, rows, source));
+    }
+    if let Some(a) = aircraft {
+        for h in [0.06, 0.1, 0.2, 0.3, 0.5] {
+            let d = a
+                .derivatives(settings.trim_alpha_deg, Some(h))
+                .map_err(|source| ChecksError::Aero {
+                    path: v.path.display().to_string(),
+                    source,
+                })?;
+            let d = Derivatives {
+                cl_alpha: d.cl_alpha,
+                cm_alpha: d.cm_alpha,
+                cl_h: d.cl_h,
+                cm_h: d.cm_h,
+            };
+            let Ok(m) = d.static_margin() else { continue };
+            let level = sign_level(m.ssm);
+            table
+                .push(h, m.ssm, level)
+                .map_err(|e| table_err("stability table", e))?;
+            rows.push((h, m.ssm, level));
+        }
+        return Ok((
+            table,
+            rows,
+            "[wing] VLM derivatives, level from the SSM sign only",
+        ));
+    }
+    Ok((
+        table,
+        rows,
+        "none (no [stability] or [wing]): stability checks off",
+    ))
+}
+
+/// Worst mode level (1–3, 4 = below Level 3) of the linear model at `speed`, `h_over_c`.
+fn mode_level(
+    v: &Vehicle,
+    s: &crate::stability::model::StabilitySection,
+    speed: f64,
+    h_over_c: f64,
+    weight_n: f64,
+) -> Option<u8> {
+    let (inputs, row) = crate::stability::model::model_inputs(v, s, speed, h_over_c).ok()?;
+    let a = inputs.dimensional().state_matrix().ok()?;
+    let routh = Routh::new(&a.char_poly().ok()?).ok()?;
+    let cat = match s.category.as_str() {
+        "A" => Category::A,
+        "B" => Category::B,
+        _ => Category::C,
+    };
+    let q = 0.5 * s.rho_air_kgpm3 * speed * speed;
+    let cl_alpha_rad = row.cl_alpha_per_deg / units::deg_to_rad(1.0);
+    let na = n_alpha(q, s.wing_area_m2, cl_alpha_rad, weight_n);
+    Some(worst_level(routh.roots(), cat, na))
+}
+
+/// Worst level of a set of roots (see the module docs).
+pub fn worst_level(roots: &Roots, cat: Category, n_alpha_g_per_rad: f64) -> u8 {
+    let scale = roots.as_slice().iter().map(|z| z.abs()).fold(1.0, f64::max);
+    let divergent = roots
+        .as_slice()
+        .iter()
+        .any(|z| z.im.abs() <= 1e-9 * scale && z.re > 1e-9 * scale);
+    if divergent {
+        return 4;
+    }
+    let pairs = oscillatory_pairs(roots);
+    let sp = pairs
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.omega_n.total_cmp(&b.1.omega_n))
+        .map(|(i, _)| i);
+    let mut worst = 1u8;
+    for (i, p) in pairs.iter().enumerate() {
+        let (mode, na) = if Some(i) == sp {
+            (Mode::ShortPeriod, Some(n_alpha_g_per_rad))
+        } else {
+            (Mode::Phugoid, None)
+        };
+        let l = assess(p, mode, cat, na).level.map_or(4, |l| l.number());
+        worst = worst.max(l);
+    }
+    worst
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use firmware_core::hydro::Flags as HydroFlags;
+    use std::path::Path;
+
+    fn thesis() -> Vehicle {
+        let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../logs/thesis-model/vehicle.toml");
+        Vehicle::load(&p).unwrap()
+    }
+
+    #[test]
+    fn reason_bits_keep_only_invalidating_flags() {
+        let mut f = HydroFlags::NONE;
+        f.set(Flag::PrePlaning);
+        f.set(Flag::MultipleEquilibria);
+        assert_eq!(reason_bits(f), 0, "warnings are not reasons");
+        f.set(Flag::TrimBelowRange);
+        f.set(Flag::CvBelowRange);
+        let bits = reason_bits(f);
+        assert_eq!(bits, (1 << 0) | (1 << 3));
+        assert_eq!(reason_names(bits), ["cv_below_range", "trim_below_range"]);
+        assert_eq!(reason_names(REASON_OUTSIDE_TABLE), ["outside_table"]);
+    }
+
+    #[test]
+    fn thesis_tables_follow_the_cores() {
+        let v = thesis();
+        let t = build_tables(&v, &[0, 1]).unwrap();
+        // [checks]: 0.5 m/s steps to 16 m/s -> 32 points; [stability] table: 3 heights.
+        assert_eq!(t.prediction.len(), 32);
+        assert_eq!(t.stability_rows.len(), 3);
+        // Each point is the Savitsky core's answer at that speed (no [wing]: the [hull] lift
+        // model, lift_fraction = 0, and the [aero_drag] drag area 0.02 m², ρ 1.204).
+        let hull = HullParams::from_vehicle(&v).unwrap().build().unwrap();
+        for r in &t.rows {
+            let s = hull.solve_with(r.speed_mps, AeroLoad::NONE);
+            assert_eq!(r.hydro_drag_n, s.planing.map_or(0.0, |p| p.drag_n));
+            assert_eq!(r.invalid_reason, reason_bits(s.flags));
+            let da = 0.5 * 1.204 * r.speed_mps * r.speed_mps * 0.02;
+            assert!((r.aero_drag_n - da).abs() < 1e-12);
+            assert_eq!(r.aero_lift_n, 0.0);
+        }
+        // SSM at h/c 0.1 from ssm_without_endplate.csv: X_h − X_α =
+        // 0.8437/(−2.8125) − (−0.0103/0.0344) = −0.000580 (negative: the thesis table's
+        // middle height is statically unstable by Irodov's margin).
+        let (h, ssm, _) = t.stability_rows[1];
+        assert_eq!(h, 0.1);
+        assert!((ssm - (0.8437 / -2.8125 + 0.0103 / 0.0344)).abs() < 1e-12);
+        assert!(ssm < 0.0);
+        // The memory target of the issue: < 16 KiB of fixed-size storage.
+        assert!(BuiltTables::memory_bytes() < 16 * 1024);
+        for r in &t.rows {
+            eprintln!(
+                "{:5.2} m/s {:5.2} kn hydro {:.3} kgf aero {:.3} kgf reasons {:?}",
+                r.speed_mps,
+                r.speed_mps / 0.514444,
+                r.hydro_drag_n / 9.80665,
+                r.aero_drag_n / 9.80665,
+                reason_names(r.invalid_reason)
+            );
+        }
+    }
+}
