@@ -541,7 +541,7 @@ pub fn replay_checked(
             err.get_or_insert(e);
         }
     });
-    if let Some(c) = checks.as_deref_mut() {
+    if let Some(c) = checks {
         // Final framer counters of every input, at the last time seen.
         let t = c.last_time_s();
         for (i, input) in merger.inputs.iter().enumerate() {
