@@ -251,8 +251,8 @@ pub fn run_record(args: RecordArgs) -> anyhow::Result<PathBuf> {
         println!("  largest up/down hysteresis {h:.4} N");
     }
     println!(
-        "  {:>8} {:>7} {:>10} {:>9} {:>7} {:>9} {}",
-        "rpm", "rpm_se", "thrust_n", "thrust_se", "n", "drift_rpm", "sweep"
+        "  {:>8} {:>7} {:>10} {:>9} {:>7} {:>9} sweep",
+        "rpm", "rpm_se", "thrust_n", "thrust_se", "n", "drift_rpm"
     );
     for s in &analysis.steps {
         println!(

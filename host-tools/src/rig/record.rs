@@ -14,6 +14,7 @@ use firmware_core::stream::{FramerStats, SampleSource};
 use serde::Serialize;
 
 use super::loadcell::{FieldSelector, ForceScale, parse_line};
+use super::steps::RigPoint;
 use crate::ingest::port::{PortEvent, byte_times};
 use crate::ingest::record::sample_topic;
 use crate::ingest::session::IngestSink;
@@ -122,7 +123,7 @@ impl<W: std::io::Write + std::io::Seek> RigSink<W> {
     }
 
     /// Finish the MCAP (if any).
-    pub fn finish(self) -> Result<(Vec<(f64, f64, f64)>, u64), RecordingError> {
+    pub fn finish(self) -> Result<(Vec<RigPoint>, u64), RecordingError> {
         let n = match self.recorder {
             Some(r) => r.finish()?,
             None => 0,

@@ -20,6 +20,9 @@
 
 use std::io::Write;
 
+/// One paired rig reading: `(time_s, rpm, force_n)`.
+pub type RigPoint = (f64, f64, f64);
+
 /// Thresholds of the step detector.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepConfig {
