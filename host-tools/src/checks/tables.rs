@@ -378,6 +378,16 @@ mod tests {
         Vehicle::load(&p).unwrap()
     }
 
+    /// The thesis vehicle with its `[wing]` section cut out (the fallback path).
+    fn thesis_without_wing() -> Vehicle {
+        let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../logs/thesis-model/vehicle.toml");
+        let text = std::fs::read_to_string(&p).unwrap();
+        let a = text.find("# ---- section [wing]").unwrap();
+        let b = text.find("# ---- end [wing] ----").unwrap();
+        let cut = format!("{}{}", &text[..a], &text[b..]);
+        Vehicle::parse(&cut, &p).unwrap()
+    }
+
     #[test]
     fn reason_bits_keep_only_invalidating_flags() {
         let mut f = HydroFlags::NONE;
@@ -394,7 +404,7 @@ mod tests {
 
     #[test]
     fn thesis_tables_follow_the_cores() {
-        let v = thesis();
+        let v = thesis_without_wing();
         let t = build_tables(&v, &[0, 1]).unwrap();
         // [checks]: 0.5 m/s steps to 16 m/s -> 32 points; [stability] table: 3 heights.
         assert_eq!(t.prediction.len(), 32);
