@@ -74,6 +74,9 @@ pub struct RecordArgs {
     /// Step detector: transient skipped at the start of each step, s.
     #[arg(long, default_value_t = StepConfig::default().settle_s)]
     settle_s: f64,
+    /// Step detector: trailing part of each step not averaged, s (stream skew at changes).
+    #[arg(long, default_value_t = StepConfig::default().end_guard_s)]
+    end_guard_s: f64,
     /// Step detector: fewest averaged readings per step.
     #[arg(long, default_value_t = StepConfig::default().min_samples)]
     min_samples: usize,
@@ -100,6 +103,7 @@ impl RecordArgs {
             rpm_rel_tol: self.rpm_rel_tol,
             rpm_abs_tol: self.rpm_abs_tol,
             settle_s: self.settle_s,
+            end_guard_s: self.end_guard_s,
             min_samples: self.min_samples.max(2),
             zero_rpm: self.zero_rpm,
         }

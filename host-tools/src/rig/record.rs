@@ -268,8 +268,8 @@ pub fn write_rig_file(
     metadata.push((
         "step_rules".into(),
         format!(
-            "new step when |rpm - mean| > max({} * mean, {} rpm); settle {} s; min {} samples; zero below {} rpm",
-            cfg.rpm_rel_tol, cfg.rpm_abs_tol, cfg.settle_s, cfg.min_samples, cfg.zero_rpm
+            "new step when |rpm - mean| > max({} * mean, {} rpm); settle {} s; end guard {} s; min {} samples; zero below {} rpm",
+            cfg.rpm_rel_tol, cfg.rpm_abs_tol, cfg.settle_s, cfg.end_guard_s, cfg.min_samples, cfg.zero_rpm
         ),
     ));
     let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);

@@ -6,7 +6,9 @@
 //! Rules ([`StepConfig`], all user-settable):
 //! 1. A new step starts when a point's RPM differs from the running mean of the current step
 //!    by more than `max(rpm_rel_tol · mean, rpm_abs_tol)`.
-//! 2. The first `settle_s` of every step are a transient and are not averaged.
+//! 2. The first `settle_s` of every step are a transient and are not averaged, nor are its
+//!    last `end_guard_s` (the ESC and load-cell receive times can be skewed by a few hundred
+//!    ms, so a reading just before a change may already carry the next step's force).
 //! 3. A step is kept when at least `min_samples` points remain after the settle time.
 //! 4. Steps whose mean RPM is below `zero_rpm` are zero-throttle steps: the first and the last
 //!    give the load-cell zero before and after the sweep; the drift between them is reported
@@ -32,6 +34,8 @@ pub struct StepConfig {
     pub rpm_abs_tol: f64,
     /// Transient skipped at the start of each step, s.
     pub settle_s: f64,
+    /// Trailing part of each step not averaged, s.
+    pub end_guard_s: f64,
     /// Fewest averaged points for a step to count.
     pub min_samples: usize,
     /// Mean RPM below which a step is a zero-throttle step, rev/min.
@@ -44,6 +48,7 @@ impl Default for StepConfig {
             rpm_rel_tol: 0.03,
             rpm_abs_tol: 60.0,
             settle_s: 1.0,
+            end_guard_s: 0.3,
             min_samples: 5,
             zero_rpm: 100.0,
         }
@@ -98,7 +103,11 @@ fn mean_se(v: &[f64]) -> (f64, f64) {
 
 fn close_step(points: &[(f64, f64, f64)], cfg: &StepConfig) -> Option<Step> {
     let t0 = points.first()?.0;
-    let kept: Vec<&(f64, f64, f64)> = points.iter().filter(|p| p.0 - t0 >= cfg.settle_s).collect();
+    let t1 = points.last()?.0;
+    let kept: Vec<&(f64, f64, f64)> = points
+        .iter()
+        .filter(|p| p.0 - t0 >= cfg.settle_s && t1 - p.0 >= cfg.end_guard_s)
+        .collect();
     if kept.len() < cfg.min_samples {
         return None;
     }
@@ -271,9 +280,9 @@ mod tests {
         assert_eq!(a.zero_steps.len(), 2);
         let rpms: Vec<f64> = a.steps.iter().map(|s| s.rpm).collect();
         assert_eq!(rpms, [4000.0, 6000.0, 8000.0, 5000.0]);
-        // Settle 1 s at 10 Hz out of 5 s steps: 40 points averaged (ramp points start new
+        // Settle 1 s and end guard 0.3 s at 10 Hz out of 5 s steps: about 37 points averaged (ramp points start new
         // steps and are dropped with the settle time).
-        assert!(a.steps.iter().all(|s| s.samples >= 35), "{:?}", a.steps);
+        assert!(a.steps.iter().all(|s| s.samples >= 30), "{:?}", a.steps);
         // Creep 0.05 N over 30 s; zero steps averaged over [1, 4.9] s and [26, 29.9] s.
         let drift = a.zero_drift_n.unwrap();
         assert!((drift - 0.05 * 25.0 / 30.0).abs() < 1e-3, "{drift}");
