@@ -104,7 +104,6 @@ fn has(l: Option<&Line>, flag: &str) -> bool {
 }
 
 #[test]
-#[ignore = "needs the NMEA decoder in decode::factory (\"not available yet in this build\"); run with --ignored once it lands"]
 fn thesis_run_raises_range_and_band_flags_where_the_thesis_shows_them() {
     let dir = tempfile::tempdir().unwrap();
     let csv =

@@ -373,11 +373,6 @@ mod tests {
     use firmware_core::hydro::Flags as HydroFlags;
     use std::path::Path;
 
-    fn thesis() -> Vehicle {
-        let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../logs/thesis-model/vehicle.toml");
-        Vehicle::load(&p).unwrap()
-    }
-
     /// The thesis vehicle with its `[wing]` section cut out (the fallback path).
     fn thesis_without_wing() -> Vehicle {
         let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../logs/thesis-model/vehicle.toml");
