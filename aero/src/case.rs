@@ -60,6 +60,9 @@ pub struct Aircraft {
     /// (wake legs frozen along the body x axis; one LU for the whole sweep). `false`: pitch the
     /// lattice for every α, wake along the freestream (one LU per α).
     pub oge_frozen_wake: bool,
+    /// Solve only the port half when the lattice is mirror-symmetric (symmetric flight; see
+    /// [`crate::symmetry`]). `false` solves every ring (the tests compare the two).
+    pub symmetric: bool,
 }
 
 impl Aircraft {
@@ -123,7 +126,7 @@ impl Aircraft {
         }
         let t0 = std::time::Instant::now();
         let lat = Lattice::build(&self.parts(), &self.attitude(alpha, h_over_c))?;
-        let mut s = Solver::new(lat, self.field(h_over_c.is_some()), self.lu)?;
+        let mut s = Solver::new(lat, self.field(h_over_c.is_some()), self.lu, self.symmetric)?;
         s.timings.assembly += t0.elapsed() - s.timings.assembly - s.timings.factorisation;
         Ok(s)
     }
@@ -149,6 +152,7 @@ impl Aircraft {
                 &solver.field,
                 self.force_segments,
                 reference,
+                solver.symmetry.as_ref(),
             )?;
             let t = loads::trefftz(&views, g, &solver.field)?;
             out.push(firmware_core::aero::coefficients(

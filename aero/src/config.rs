@@ -252,6 +252,7 @@ impl Planform {
             core_over_c: CORE_OVER_C,
             lu: crate::LuBackend::Auto,
             oge_frozen_wake: true,
+            symmetric: true,
         })
     }
 }
@@ -315,6 +316,7 @@ impl WingSection {
             core_over_c: CORE_OVER_C,
             lu: crate::LuBackend::Auto,
             oge_frozen_wake: true,
+            symmetric: true,
         })
     }
 }

@@ -148,7 +148,9 @@ fn spanwise_only_forces_overpredict_in_ground_effect() {
 
 #[test]
 fn model_wing_with_dihedral_and_endplates_has_no_side_force() {
-    let ac = aero::validate::utm_wing((6, 12), ForceSegments::All).unwrap();
+    let mut ac = aero::validate::utm_wing((6, 12), ForceSegments::All).unwrap();
+    // Every ring solved (symmetry not imposed), so the side force is a real result.
+    ac.symmetric = false;
     let (rows, _) = ac.sweep(&[4.0], &[Some(0.1), None], Method::Image).unwrap();
     for r in rows {
         // Zero to round-off (the mirror-symmetric lattice, solved without imposing symmetry,
@@ -156,6 +158,38 @@ fn model_wing_with_dihedral_and_endplates_has_no_side_force() {
         assert!(r.cy.abs() < 1e-8 * r.cl, "{r:?}");
         assert!(r.cl > 0.3 && r.cd > r.cdi, "{r:?}");
     }
+}
+
+#[test]
+fn half_lattice_by_symmetry_equals_the_full_solve() {
+    // The mirror-symmetric solve (port half, aero::symmetry) must give the full solve's
+    // answer to round-off: the model wing (dihedral kink, endplates) in and out of ground
+    // effect, and a flat plate.
+    let mut model = aero::validate::utm_wing((6, 12), ForceSegments::All).unwrap();
+    let mut plate_oge = plate(1.25, (4, 12));
+    for ac in [&mut model, &mut plate_oge] {
+        for h in [Some(0.1), None] {
+            ac.symmetric = false;
+            let full = one(ac, 4.0, h);
+            ac.symmetric = true;
+            let half = one(ac, 4.0, h);
+            for (a, b) in [
+                (full.cl, half.cl),
+                (full.cdi, half.cdi),
+                (full.cdi_trefftz, half.cdi_trefftz),
+                (full.cm, half.cm),
+            ] {
+                // Round-off level: the full solve itself is asymmetric by |C_Y| ~ 1e-9 C_L.
+                assert!((a - b).abs() < 1e-8 * full.cl.abs(), "{full:?} vs {half:?}");
+            }
+        }
+    }
+    let s = model.solver(0.07, Some(0.1)).unwrap();
+    let sym = s
+        .symmetry
+        .as_ref()
+        .expect("model wing lattice is symmetric");
+    assert_eq!(2 * sym.unknowns(), s.lattice.unknowns);
 }
 
 #[test]

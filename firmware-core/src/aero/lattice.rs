@@ -64,28 +64,79 @@ fn prepare(s: &SurfaceLattice, p: Vec3, scratch: &mut [NodeR]) -> Result<(), Aer
     Ok(())
 }
 
-/// Visit every segment of one surface as seen from the prepared point: `f(kind, i, k, v)` with
-/// the unit-strength velocity v. Kinds: spanwise S(i, k), chordwise C(i, k), wake W(k).
-fn visit(s: &SurfaceLattice, sc: &[NodeR], core: f64, mut f: impl FnMut(Seg, usize, usize, Vec3)) {
-    let l = s.layout;
-    for k in 0..=l.n_strips {
-        for i in 0..l.nc {
-            let a = sc[l.node(i, k)];
-            if k < l.n_strips {
-                let b = sc[l.node(i, k + 1)];
-                f(Seg::Span, i, k, segment_pre(a.r, a.inv, b.r, b.inv, core));
+/// Normal-wash of every segment of one prepared surface, added to the rings sharing it
+/// (`row` is this surface's slice of the influence row). Ring (i, j) collects
+/// S(i, j) − S(i+1, j) + C(i, j+1) − C(i, j), the last row W(j+1) − W(j) instead of the aft
+/// segment. Loops run over contiguous node lines (node(i, k) = k (nc + 1) + i) without
+/// per-segment dispatch.
+fn scatter_wash(l: &Layout, sc: &[NodeR], n: Vec3, core: f64, row: &mut [f64]) {
+    let (nc, ns) = (l.nc, l.n_strips);
+    let line = |k: usize| &sc[k * (nc + 1)..(k + 1) * (nc + 1)];
+    for k in 0..=ns {
+        let a = line(k);
+        // Chordwise C(i, k): + to ring (i, k − 1), − to ring (i, k).
+        for i in 0..nc {
+            let (p, q) = (a[i], a[i + 1]);
+            let w = segment_pre(p.r, p.inv, q.r, q.inv, core).dot(n);
+            if k > 0 {
+                row[(k - 1) * nc + i] += w;
             }
-            let b = sc[l.node(i + 1, k)];
-            f(Seg::Chord, i, k, segment_pre(a.r, a.inv, b.r, b.inv, core));
+            if k < ns {
+                row[k * nc + i] -= w;
+            }
         }
-        let t = sc[l.node(l.nc, k)];
-        f(
-            Seg::Wake,
-            0,
-            k,
-            semi_infinite_pre(t.r, t.inv, WAKE_DIR, core),
-        );
+        // Wake W(k): like a chordwise segment on the last ring row.
+        let t = a[nc];
+        let w = semi_infinite_pre(t.r, t.inv, WAKE_DIR, core).dot(n);
+        if k > 0 {
+            row[(k - 1) * nc + nc - 1] += w;
+        }
+        if k < ns {
+            row[k * nc + nc - 1] -= w;
+            // Spanwise S(i, k): + to ring (i, k), − to ring (i − 1, k).
+            let b = line(k + 1);
+            let r = &mut row[k * nc..(k + 1) * nc];
+            for i in 0..nc {
+                let (p, q) = (a[i], b[i]);
+                let w = segment_pre(p.r, p.inv, q.r, q.inv, core).dot(n);
+                r[i] += w;
+                if i > 0 {
+                    r[i - 1] -= w;
+                }
+            }
+        }
     }
+}
+
+/// Velocity of one prepared surface with ring strengths `g` (the bookkeeping of
+/// [`scatter_wash`] transposed: each segment's net circulation times its velocity).
+fn gather_velocity(l: &Layout, sc: &[NodeR], g: &[f64], core: f64) -> Vec3 {
+    let (nc, ns) = (l.nc, l.n_strips);
+    let line = |k: usize| &sc[k * (nc + 1)..(k + 1) * (nc + 1)];
+    let ring = |i: usize, j: usize| g[j * nc + i];
+    let mut v = Vec3::ZERO;
+    for k in 0..=ns {
+        let a = line(k);
+        for i in 0..nc {
+            let left = if k > 0 { ring(i, k - 1) } else { 0.0 };
+            let right = if k < ns { ring(i, k) } else { 0.0 };
+            let (p, q) = (a[i], a[i + 1]);
+            v += segment_pre(p.r, p.inv, q.r, q.inv, core) * (left - right);
+        }
+        let left = if k > 0 { ring(nc - 1, k - 1) } else { 0.0 };
+        let right = if k < ns { ring(nc - 1, k) } else { 0.0 };
+        let t = a[nc];
+        v += semi_infinite_pre(t.r, t.inv, WAKE_DIR, core) * (left - right);
+        if k < ns {
+            let b = line(k + 1);
+            for i in 0..nc {
+                let gi = ring(i, k) - if i > 0 { ring(i - 1, k) } else { 0.0 };
+                let (p, q) = (a[i], b[i]);
+                v += segment_pre(p.r, p.inv, q.r, q.inv, core) * gi;
+            }
+        }
+    }
+    v
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -93,28 +144,6 @@ enum Seg {
     Span,
     Chord,
     Wake,
-}
-
-/// Add `w` (the normal-wash of segment (kind, i, k)) to the rings sharing that segment.
-#[inline]
-fn scatter(l: &Layout, off: usize, kind: Seg, i: usize, k: usize, w: f64, row: &mut [f64]) {
-    match kind {
-        Seg::Span => {
-            row[off + l.ring(i, k)] += w;
-            if i > 0 {
-                row[off + l.ring(i - 1, k)] -= w;
-            }
-        }
-        Seg::Chord | Seg::Wake => {
-            let i = if kind == Seg::Wake { l.nc - 1 } else { i };
-            if k > 0 {
-                row[off + l.ring(i, k - 1)] += w;
-            }
-            if k < l.n_strips {
-                row[off + l.ring(i, k)] -= w;
-            }
-        }
-    }
 }
 
 /// Net circulation of segment (kind, i, k) for ring strengths `g` of one surface.
@@ -168,9 +197,13 @@ pub fn influence_row(
         for s in surfaces {
             prepare(s, pp, scratch)?;
             let l = s.layout;
-            visit(s, scratch, field.core, |kind, i, k, v| {
-                scatter(&l, s.offset, kind, i, k, v.dot(nn), row);
-            });
+            scatter_wash(
+                &l,
+                scratch,
+                nn,
+                field.core,
+                &mut row[s.offset..s.offset + l.rings()],
+            );
         }
     }
     Ok(())
@@ -198,9 +231,7 @@ pub fn induced_velocity(
             prepare(s, pp, scratch)?;
             let l = s.layout;
             let g = &gamma[s.offset..s.offset + l.rings()];
-            visit(s, scratch, field.core, |kind, i, k, u| {
-                vi += u * strength(&l, kind, i, k, g);
-            });
+            vi += gather_velocity(&l, scratch, g, field.core);
         }
         v += if img == 0 { vi } else { vi.mirror_z() };
     }

@@ -1,0 +1,253 @@
+//! Influence-matrix assembly (rayon), the dense LU (faer or the core's plain LU) reused for
+//! every right-hand side, mirror symmetry ([`crate::symmetry`]) and the near-field loads.
+
+use std::time::{Duration, Instant};
+
+use faer::MatRef;
+use faer::linalg::solvers::PartialPivLu;
+use faer::prelude::Solve;
+use firmware_core::aero::AeroError;
+use firmware_core::aero::geometry::Panel;
+use firmware_core::aero::lattice::{self, Field, NodeR};
+use firmware_core::aero::loads::{self, ForceSegments, Forces};
+use firmware_core::aero::vec3::Vec3;
+use rayon::prelude::*;
+
+use crate::symmetry::Symmetry;
+use crate::{Error, Lattice};
+
+/// Assemble the influence matrix, row-major n × n (row i: control point i), in parallel.
+pub fn assemble(lat: &Lattice, field: &Field) -> Result<Vec<f64>, Error> {
+    assemble_with(lat, field, None)
+}
+
+/// [`assemble`], reduced by `sym` when given (rows and columns of the reduced unknowns).
+pub fn assemble_with(
+    lat: &Lattice,
+    field: &Field,
+    sym: Option<&Symmetry>,
+) -> Result<Vec<f64>, Error> {
+    let full = lat.unknowns;
+    let views = lat.views();
+    let all: Vec<Panel> = lat.panels().copied().collect();
+    let panels: Vec<Panel> = match sym {
+        Some(s) => s.control.iter().map(|&k| all[k]).collect(),
+        None => all,
+    };
+    let n = panels.len();
+    let mut a = vec![0.0; n * n];
+    let max_nodes = lat.max_nodes();
+    a.par_chunks_mut(n.max(1))
+        .zip(panels.par_iter())
+        .try_for_each_init(
+            || (vec![NodeR::default(); max_nodes], vec![0.0; full]),
+            |(scratch, wide), (row, p)| -> Result<(), AeroError> {
+                match sym {
+                    Some(s) => {
+                        lattice::influence_row(&views, p.cp, p.normal, field, scratch, wide)?;
+                        s.fold(wide, row);
+                        Ok(())
+                    }
+                    None => lattice::influence_row(&views, p.cp, p.normal, field, scratch, row),
+                }
+            },
+        )?;
+    Ok(a)
+}
+
+/// Wall-clock split of one solve.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Timings {
+    /// Lattice build and influence-matrix assembly.
+    pub assembly: Duration,
+    /// LU factorisation.
+    pub factorisation: Duration,
+    /// Right-hand sides and back-substitutions.
+    pub solves: Duration,
+    /// Near-field and Trefftz loads.
+    pub loads: Duration,
+}
+
+/// Which dense LU factorises the influence matrix.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LuBackend {
+    /// faer's blocked, SIMD, multi-threaded partial-pivoting LU.
+    Faer,
+    /// The plain row-pivoting LU of `firmware_core::aero::solve` (the benchmark baseline).
+    Plain,
+    /// Plain below [`AUTO_PLAIN_BELOW`] unknowns (where blocking does not pay, and which keeps
+    /// unoptimised test builds fast), faer above.
+    Auto,
+}
+
+/// Size below which [`LuBackend::Auto`] uses the plain LU.
+pub const AUTO_PLAIN_BELOW: usize = 400;
+
+enum Factors {
+    Faer(PartialPivLu<f64>),
+    Plain { lu: Vec<f64>, piv: Vec<usize> },
+}
+
+/// A factorised lattice: one LU per geometry and height, reused for every right-hand side.
+pub struct Solver {
+    /// The lattice.
+    pub lattice: Lattice,
+    /// Ground image and core.
+    pub field: Field,
+    lu: Factors,
+    /// Mirror symmetry used (None: the full lattice was solved).
+    pub symmetry: Option<Symmetry>,
+    /// Time spent building it.
+    pub timings: Timings,
+}
+
+impl Solver {
+    /// Assemble and factorise; `symmetric` uses the mirror symmetry when the lattice has it.
+    pub fn new(
+        lattice: Lattice,
+        field: Field,
+        backend: LuBackend,
+        symmetric: bool,
+    ) -> Result<Solver, Error> {
+        let t0 = Instant::now();
+        let symmetry = if symmetric {
+            Symmetry::detect(&lattice)
+        } else {
+            None
+        };
+        let mut a = assemble_with(&lattice, &field, symmetry.as_ref())?;
+        let t1 = Instant::now();
+        let n = symmetry
+            .as_ref()
+            .map_or(lattice.unknowns, Symmetry::unknowns);
+        let plain = match backend {
+            LuBackend::Faer => false,
+            LuBackend::Plain => true,
+            LuBackend::Auto => n < AUTO_PLAIN_BELOW,
+        };
+        let lu = if plain {
+            let mut piv = vec![0; n];
+            firmware_core::aero::solve::lu_factor(&mut a, n, &mut piv)?;
+            Factors::Plain { lu: a, piv }
+        } else {
+            // `a` is row-major A, i.e. column-major Aᵀ: factorise Aᵀ and solve with its
+            // transpose (no copy into column order).
+            Factors::Faer(MatRef::from_column_major_slice(&a, n, n).partial_piv_lu())
+        };
+        let t2 = Instant::now();
+        Ok(Solver {
+            lattice,
+            field,
+            lu,
+            symmetry,
+            timings: Timings {
+                assembly: t1 - t0,
+                factorisation: t2 - t1,
+                ..Timings::default()
+            },
+        })
+    }
+
+    /// Ring strengths (every ring of the lattice) for the unit freestreams at angles `deltas`
+    /// (rad above ground-frame x): all right-hand sides in one blocked triangular solve.
+    pub fn solve(&self, deltas: &[f64]) -> Vec<Vec<f64>> {
+        let all: Vec<&Panel> = self.lattice.panels().collect();
+        let panels: Vec<&Panel> = match &self.symmetry {
+            Some(s) => s.control.iter().map(|&k| all[k]).collect(),
+            None => all,
+        };
+        let n = panels.len();
+        let rhs = |d: f64| -> Vec<f64> {
+            let v = loads::freestream(d);
+            panels.iter().map(|p| -v.dot(p.normal)).collect()
+        };
+        let reduced: Vec<Vec<f64>> = match &self.lu {
+            Factors::Faer(lu) => {
+                let mut m = faer::Mat::<f64>::from_fn(n, deltas.len(), |i, j| {
+                    -loads::freestream(deltas[j]).dot(panels[i].normal)
+                });
+                lu.solve_transpose_in_place(m.as_mut());
+                (0..deltas.len())
+                    .map(|j| (0..n).map(|i| m[(i, j)]).collect())
+                    .collect()
+            }
+            Factors::Plain { lu, piv } => deltas
+                .iter()
+                .map(|&d| {
+                    let mut b = rhs(d);
+                    // Sizes match by construction; an error cannot occur here.
+                    let _ = firmware_core::aero::solve::lu_solve(lu, n, piv, &mut b);
+                    b
+                })
+                .collect(),
+        };
+        match &self.symmetry {
+            Some(s) => reduced.iter().map(|g| s.expand(g)).collect(),
+            None => reduced,
+        }
+    }
+}
+
+/// Near-field loads in parallel (same per-segment formula as the core's `near_field`). With
+/// `sym`, only the port half's force points are evaluated and weighted
+/// ([`Symmetry::weight`]); the side force and the rolling and yawing moments are then zero
+/// (the reference point must lie on the plane y = 0).
+pub fn near_field(
+    lat: &Lattice,
+    gamma: &[f64],
+    vinf: Vec3,
+    field: &Field,
+    which: ForceSegments,
+    reference: Vec3,
+    sym: Option<&Symmetry>,
+) -> Result<Forces, Error> {
+    let views = lat.views();
+    let tol = 1e-9
+        * lat
+            .surfaces
+            .iter()
+            .map(|s| s.nodes.iter().fold(0.0_f64, |m, p| m.max(p.y.abs())))
+            .fold(0.0, f64::max);
+    let mut segs = Vec::new();
+    for s in &views {
+        let g = &gamma[s.offset..s.offset + s.layout.rings()];
+        lattice::bound_segments(s, g, which == ForceSegments::All, |b| {
+            let w = match sym {
+                Some(_) => Symmetry::weight(b.mid.y, tol),
+                None => 1.0,
+            };
+            if b.gamma != 0.0 && w != 0.0 {
+                segs.push((b, w))
+            }
+        });
+    }
+    let max_nodes = lat.max_nodes();
+    let parts: Vec<Forces> = segs
+        .par_chunks(64)
+        .map_init(
+            || vec![NodeR::default(); max_nodes],
+            |scratch, chunk| {
+                let mut acc = Forces::default();
+                for (b, w) in chunk {
+                    let v = lattice::induced_velocity(&views, gamma, b.mid, field, scratch)?;
+                    let mut one = Forces::default();
+                    loads::add_segment(&mut one, b, vinf + v, reference);
+                    acc.force += one.force * *w;
+                    acc.moment += one.moment * *w;
+                }
+                Ok::<Forces, AeroError>(acc)
+            },
+        )
+        .collect::<Result<_, _>>()?;
+    let mut total = Forces::default();
+    for p in parts {
+        total.force += p.force;
+        total.moment += p.moment;
+    }
+    if sym.is_some() {
+        total.force.y = 0.0;
+        total.moment.x = 0.0;
+        total.moment.z = 0.0;
+    }
+    Ok(total)
+}
