@@ -1,34 +1,17 @@
 //! End-to-end tests of the on-the-fly checks (issue 7) through the real `wigbench replay`
 //! binary: the flags go to the checks CSV (`--checks`) and to MCAP `/checks`.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
+use std::path::Path;
+
+use common::{
+    ThesisExpectations, at, first_active, has, kiss_frame, read_checks, root, thesis_vehicle,
+    wigbench,
+};
 use firmware_core::checks::TABLE_LEN;
-use firmware_core::units::{G0, knots_to_mps};
-use firmware_core::wire::kiss::TelemetryRepr;
 use firmware_core::wire::nmea::{NmeaDate, NmeaRmc};
-use wigbench::checks::build_tables;
 use wigbench::replay::synth::{self, CoreFrames, FrameSource, GpsFix, KissFields, SynthConfig};
-use wigbench::vehicle::Vehicle;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-fn wigbench(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_wigbench"))
-        .args(args)
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
-    assert!(
-        out.status.success(),
-        "wigbench {args:?} failed:\n{stdout}\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    stdout
-}
 
 /// KISS frames from the firmware-core emit, NMEA RMC from the firmware-core emit.
 struct Frames;
@@ -63,46 +46,6 @@ impl FrameSource for Frames {
     }
 }
 
-/// One line of the checks CSV.
-#[derive(Debug)]
-struct Line {
-    time_s: f64,
-    active: Vec<String>,
-    reason: Vec<String>,
-}
-
-fn read_checks(path: &Path) -> Vec<Line> {
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("time_s,active,raised,cleared,reason"));
-    let list = |s: &str| -> Vec<String> {
-        s.split('|')
-            .filter(|x| !x.is_empty())
-            .map(str::to_owned)
-            .collect()
-    };
-    lines
-        .map(|l| {
-            let f: Vec<&str> = l.split(',').collect();
-            assert_eq!(f.len(), 5, "{l}");
-            Line {
-                time_s: f[0].parse().unwrap(),
-                active: list(f[1]),
-                reason: list(f[4]),
-            }
-        })
-        .collect()
-}
-
-/// The line in force at time `t` (the last transition at or before it).
-fn at(lines: &[Line], t: f64) -> Option<&Line> {
-    lines.iter().take_while(|l| l.time_s <= t).last()
-}
-
-fn has(l: Option<&Line>, flag: &str) -> bool {
-    l.is_some_and(|l| l.active.iter().any(|a| a == flag))
-}
-
 #[test]
 fn thesis_run_raises_range_and_band_flags_where_the_thesis_shows_them() {
     let dir = tempfile::tempdir().unwrap();
@@ -111,7 +54,7 @@ fn thesis_run_raises_range_and_band_flags_where_the_thesis_shows_them() {
     let steps = synth::parse_steps(&csv).unwrap();
     let config = SynthConfig::default();
     synth::generate(steps.clone(), &config, &Frames, dir.path()).unwrap();
-    let vehicle = root().join("logs/thesis-model/vehicle.toml");
+    let vehicle = thesis_vehicle();
     let checks = dir.path().join("checks.csv");
     let mcap = dir.path().join("run.mcap");
     let p = |n: &str| dir.path().join(n).display().to_string();
@@ -131,46 +74,24 @@ fn thesis_run_raises_range_and_band_flags_where_the_thesis_shows_them() {
     let lines = read_checks(&checks);
 
     // Our prediction: the table the replay used (thesis vehicle, [checks] grid).
-    let built = build_tables(&Vehicle::load(&vehicle).unwrap(), &[0, 1]).unwrap();
-    assert!(built.prediction.len() <= TABLE_LEN);
-    // The measured drag of each plateau: testdata/thesis/savitsky_vs_free_running.csv,
-    // column experiment_free_running_kg (thesis Table 6.40); it is the thesis line applied to
-    // the RPM of free_running_telemetry.csv, i.e. what the replay computes from the synthesised
-    // RPM (±0.5 % RPM noise).
-    let table =
-        std::fs::read_to_string(root().join("testdata/thesis/savitsky_vs_free_running.csv"))
-            .unwrap();
-    let measured_kgf: Vec<(f64, f64)> = table
-        .lines()
-        .skip(1)
-        .map(|l| {
-            let f: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
-            (f[0], f[3])
-        })
-        .collect();
+    let expect = ThesisExpectations::load();
+    assert!(expect.built.prediction.len() <= TABLE_LEN);
     let profile = synth::Profile::new(steps.clone(), &config);
     let (mut out_of_range, mut out_of_band, mut in_band) = (0, 0, 0);
     for (i, step) in steps.iter().enumerate() {
         let (a, b) = profile.plateau(i);
         let tm = 0.5 * (a + b);
         let line = at(&lines, tm);
-        let v = knots_to_mps(step.speed_kn);
-        // Expected range flag: the prediction has a reason at this speed (0 kn is below the
-        // table's first point, 0.5 m/s). GPS noise is 0.03 m/s: skip speeds whose reasons
-        // change within ±0.1 m/s.
-        let reason = |v: f64| built.prediction.at(v).map(|p| p.invalid_reason);
-        let r = reason(v);
-        if r != reason(v - 0.1) || r != reason(v + 0.1) {
+        let Some(e) = expect.at(step.speed_kn) else {
             continue;
-        }
-        let expect_range = r != Some(0);
+        };
         assert_eq!(
             has(line, "speed_out_of_range"),
-            expect_range,
+            e.out_of_range,
             "{} kn at t = {tm}: {line:?}",
             step.speed_kn
         );
-        if expect_range {
+        if e.out_of_range {
             out_of_range += 1;
             assert!(
                 !line.unwrap().reason.is_empty(),
@@ -178,28 +99,15 @@ fn thesis_run_raises_range_and_band_flags_where_the_thesis_shows_them() {
             );
             continue;
         }
-        // Expected band flag: |D_meas − D_pred| > 2 · 0.15 · D_pred (the thesis line has no
-        // fit uncertainty, so the band is the prediction's own, [checks] drag_band_k = 2,
-        // prediction_rel_u = 0.15). Skip plateaus within ±15 % of the band edge (RPM noise).
-        let (_, kgf) = measured_kgf
-            .iter()
-            .find(|(kn, _)| *kn == step.speed_kn)
-            .copied()
-            .unwrap();
-        let p = built.prediction.at(v).unwrap();
-        let pred = p.hydro_drag_n + p.aero_drag_n;
-        let ratio = (kgf * G0 - pred).abs() / (2.0 * 0.15 * pred);
-        if (0.85..1.15).contains(&ratio) {
-            continue;
-        }
+        let Some(band) = e.out_of_band else { continue };
         assert_eq!(
             has(line, "drag_out_of_band"),
-            ratio > 1.0,
-            "{} kn: measured {kgf} kgf, predicted {} kgf, |gap|/band {ratio}: {line:?}",
+            band,
+            "{} kn: {}: {line:?}",
             step.speed_kn,
-            pred / G0
+            e.note
         );
-        if ratio > 1.0 {
+        if band {
             out_of_band += 1;
         } else {
             in_band += 1;
@@ -231,16 +139,7 @@ fn kiss_capture(path: &Path, frames: &[(f64, u16, u8)]) {
     text.push('\n');
     let byte_s = 10.0 / 115_200.0;
     for &(t, erpm, temp) in frames {
-        let repr = TelemetryRepr {
-            temperature_raw: temp,
-            voltage_raw: 1660,
-            current_raw: 500,
-            consumption_mah: 10,
-            erpm_div100: erpm,
-        };
-        let mut buf = [0u8; 16];
-        let n = repr.emit(&mut buf).unwrap();
-        for (i, b) in buf[..n].iter().enumerate() {
+        for (i, b) in kiss_frame(erpm, temp).iter().enumerate() {
             text.push_str(&format!("{:.7},0x{b:02X},,\n", t + i as f64 * byte_s));
         }
     }
@@ -262,7 +161,7 @@ fn frozen_rpm_and_over_temperature_raise_at_the_right_samples() {
     kiss_capture(&dir.path().join("esc0.csv"), &esc0);
     kiss_capture(&dir.path().join("esc1.csv"), &esc1);
     let checks = dir.path().join("checks.csv");
-    let vehicle = root().join("logs/thesis-model/vehicle.toml");
+    let vehicle = thesis_vehicle();
     let p = |n: &str| dir.path().join(n).display().to_string();
     wigbench(&[
         "replay",
@@ -274,12 +173,7 @@ fn frozen_rpm_and_over_temperature_raise_at_the_right_samples() {
         checks.to_str().unwrap(),
     ]);
     let lines = read_checks(&checks);
-    let first = |flag: &str| {
-        lines
-            .iter()
-            .find(|l| l.active.iter().any(|a| a == flag))
-            .map(|l| l.time_s)
-    };
+    let first = |flag: &str| first_active(&lines, flag);
     // Frozen: [checks] frozen_rpm_s = 2.0 s of an unchanged non-zero RPM; ESC 0's frame k is
     // at k·32 ms, so the first frame with t ≥ 2.0 s is k = 63 (2.016 s). The sample time is the
     // time of the frame's first byte.

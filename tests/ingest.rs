@@ -1,10 +1,14 @@
 //! End-to-end tests of `wigbench ingest`: the real binary reads a pseudo-terminal fed by a
 //! paced writer (real timing at 115200 baud: 10-byte KISS frames every 4 ms), survives an
 //! unplug/replug of the port, stops on SIGTERM, and the MCAP it leaves holds every frame that
-//! was written (read back with the Rust `mcap` reader).
+//! was written (read back with the Rust `mcap` reader); with the thesis vehicle it runs the
+//! on-the-fly checks on the live samples and raises them at the right samples.
+
+mod common;
 
 use std::io::Write;
-use std::process::{Command, Stdio};
+use std::path::Path;
+use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 use firmware_core::wire::kiss::TelemetryRepr;
@@ -35,6 +39,49 @@ fn paced(master: &mut TTYPort, range: std::ops::Range<u16>, written: &mut Vec<u8
     }
 }
 
+/// Start `wigbench ingest` with `args`, stdout and stderr piped. Call it before creating any
+/// pseudo-terminal in this process: pty file descriptors are inherited by a child, and an
+/// inherited master would keep a port alive after an "unplug".
+fn spawn_ingest(args: &[&std::ffi::OsStr]) -> Child {
+    Command::new(env!("CARGO_BIN_EXE_wigbench"))
+        .arg("ingest")
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// SIGTERM, as a service manager would send, then wait (at most 10 s) for the exit.
+fn sigterm_and_wait(mut child: Child) -> Output {
+    let pid = child.id().to_string();
+    assert!(
+        Command::new("kill")
+            .args(["-TERM", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let t0 = Instant::now();
+    loop {
+        if let Some(_status) = child.try_wait().unwrap() {
+            return child.wait_with_output().unwrap();
+        }
+        assert!(
+            t0.elapsed() < Duration::from_secs(10),
+            "ingest did not stop on SIGTERM"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+/// A pty pair whose slave is reachable at `link` (a symlink, as a udev rule would make).
+fn plug(link: &Path) -> (TTYPort, TTYPort) {
+    let (master, slave) = TTYPort::pair().unwrap();
+    std::os::unix::fs::symlink(slave.name().unwrap(), link).unwrap();
+    (master, slave)
+}
+
 #[test]
 fn live_ingest_survives_replug_and_sigterm_keeps_every_frame() {
     let dir = tempfile::tempdir().unwrap();
@@ -44,28 +91,23 @@ fn live_ingest_survives_replug_and_sigterm_keeps_every_frame() {
     // The child is started before any pseudo-terminal exists in this process: pty file
     // descriptors are inherited by a child, and an inherited master would keep the port
     // alive after the "unplug". `--wait-for-ports` lets ingest start before the ESC is there.
-    let mut child = Command::new(env!("CARGO_BIN_EXE_wigbench"))
-        .args(["ingest", "--input"])
-        .arg(format!("kiss:0={}@115200", link.display()))
-        .args([
-            "--poles",
-            "14",
-            "--status-interval",
-            "0.2",
-            "--wait-for-ports",
-            "10s",
-            "-o",
-        ])
-        .arg(&mcap)
-        .arg("--csv")
-        .arg(&csv)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let input = format!("kiss:0={}@115200", link.display());
+    let child = spawn_ingest(&[
+        "--input".as_ref(),
+        input.as_ref(),
+        "--poles".as_ref(),
+        "14".as_ref(),
+        "--status-interval".as_ref(),
+        "0.2".as_ref(),
+        "--wait-for-ports".as_ref(),
+        "10s".as_ref(),
+        "-o".as_ref(),
+        mcap.as_os_str(),
+        "--csv".as_ref(),
+        csv.as_os_str(),
+    ]);
     std::thread::sleep(Duration::from_millis(200));
-    let (mut master, slave) = TTYPort::pair().unwrap();
-    std::os::unix::fs::symlink(slave.name().unwrap(), &link).unwrap();
+    let (mut master, slave) = plug(&link);
     // Let it open the port.
     std::thread::sleep(Duration::from_millis(500));
     let mut written = Vec::new();
@@ -76,34 +118,14 @@ fn live_ingest_survives_replug_and_sigterm_keeps_every_frame() {
     drop(master);
     drop(slave);
     std::thread::sleep(Duration::from_millis(300));
-    let (mut master2, slave2) = TTYPort::pair().unwrap();
     std::fs::remove_file(&link).unwrap();
-    std::os::unix::fs::symlink(slave2.name().unwrap(), &link).unwrap();
+    let (mut master2, slave2) = plug(&link);
     // The reader retries with backoff (50 ms doubling to 2 s): give it time to reopen.
     std::thread::sleep(Duration::from_millis(2500));
     paced(&mut master2, 100..200, &mut written);
     std::thread::sleep(Duration::from_millis(300));
 
-    // SIGTERM, as a service manager would send.
-    let pid = child.id().to_string();
-    assert!(
-        Command::new("kill")
-            .args(["-TERM", &pid])
-            .status()
-            .unwrap()
-            .success()
-    );
-    let t0 = Instant::now();
-    let out = loop {
-        if let Some(_status) = child.try_wait().unwrap() {
-            break child.wait_with_output().unwrap();
-        }
-        assert!(
-            t0.elapsed() < Duration::from_secs(10),
-            "ingest did not stop on SIGTERM"
-        );
-        std::thread::sleep(Duration::from_millis(50));
-    };
+    let out = sigterm_and_wait(child);
     drop(slave2);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "exit {:?}: {stderr}", out.status);
@@ -161,5 +183,111 @@ fn missing_port_is_a_clear_error() {
     assert!(
         e.contains("/nonexistent/ttyWIG9") && e.contains("115200"),
         "{e}"
+    );
+}
+
+/// The on-the-fly checks on a live stream (issue 7): one KISS ESC on channel 0 of the thesis
+/// vehicle, a frame every 32 ms (BLHeli_32 auto-telemetry, telemetry-formats.md §2) with one
+/// repeated eRPM (the AM32 stale-period fault) and a temperature rising 1 °C per frame from
+/// 60 °C (at most 149 °C: the KISS framer rejects 150 °C and above as implausible). Thresholds: logs/thesis-model/vehicle.toml [checks], max_temperature_c = 90,
+/// frozen_rpm_s = 2.0. The flags must be raised at exactly the samples that cross them (the
+/// sample times are the session's, read back from /esc/0), on MCAP /checks and in the
+/// checks CSV alike, shown in the live view and in the end summary.
+#[test]
+fn live_checks_raise_frozen_rpm_and_over_temperature_at_the_right_samples() {
+    let dir = tempfile::tempdir().unwrap();
+    let link = dir.path().join("ttyESC0");
+    let mcap = dir.path().join("bench.mcap");
+    let checks = dir.path().join("checks.csv");
+    let input = format!("kiss:0={}@115200", link.display());
+    let vehicle = common::thesis_vehicle();
+    let child = spawn_ingest(&[
+        "--input".as_ref(),
+        input.as_ref(),
+        "--vehicle".as_ref(),
+        vehicle.as_os_str(),
+        "--status-interval".as_ref(),
+        "0.2".as_ref(),
+        "--wait-for-ports".as_ref(),
+        "10s".as_ref(),
+        "-o".as_ref(),
+        mcap.as_os_str(),
+        "--checks".as_ref(),
+        checks.as_os_str(),
+    ]);
+    std::thread::sleep(Duration::from_millis(200));
+    let (mut master, slave) = plug(&link);
+    std::thread::sleep(Duration::from_millis(500));
+    // 90 frames = 2.9 s: past frozen_rpm_s = 2 s.
+    let frames = 90u8;
+    for k in 0..frames {
+        master.write_all(&common::kiss_frame(350, 60 + k)).unwrap();
+        std::thread::sleep(Duration::from_millis(32));
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    let out = sigterm_and_wait(child);
+    drop((master, slave));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "exit {:?}: {stderr}", out.status);
+
+    let data = std::fs::read(&mcap).unwrap();
+    let mut esc: Vec<(f64, f64)> = Vec::new();
+    let mut msgs: Vec<wigbench::checks::CheckMessage> = Vec::new();
+    for m in mcap::MessageStream::new(&data).unwrap() {
+        let m = m.unwrap();
+        match m.channel.topic.as_str() {
+            "/esc/0" => {
+                let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+                esc.push((
+                    v["time_s"].as_f64().unwrap(),
+                    v["temperature_c"].as_f64().unwrap(),
+                ));
+            }
+            "/checks" => {
+                let schema = m.channel.schema.as_ref().unwrap();
+                assert_eq!(schema.name, "wigbench.Checks");
+                msgs.push(serde_json::from_slice(&m.data).unwrap());
+            }
+            _ => {}
+        }
+    }
+    // Flags never cost data: every frame was recorded.
+    assert_eq!(esc.len(), usize::from(frames), "{stderr}");
+    // The CSV holds the same transitions as /checks.
+    let lines = common::read_checks(&checks);
+    assert_eq!(lines.len(), msgs.len());
+    for (l, m) in lines.iter().zip(&msgs) {
+        assert_eq!((l.time_s, &l.active), (m.time_s, &m.active));
+    }
+    // Over temperature: frame 30 is the first at 90 °C.
+    let k_hot = esc.iter().position(|e| e.1 >= 90.0).unwrap();
+    assert_eq!(k_hot, 30);
+    let hot = common::first_active(&lines, "over_temperature").expect("over_temperature");
+    assert_eq!(hot, esc[k_hot].0, "raised at frame {k_hot}'s sample");
+    // Frozen: the first sample at least 2.0 s after the first (unchanged) RPM.
+    let t0 = esc[0].0;
+    let k_frozen = esc.iter().position(|e| e.0 - t0 >= 2.0).unwrap();
+    let frozen = common::first_active(&lines, "rpm_frozen").expect("rpm_frozen");
+    assert_eq!(
+        frozen, esc[k_frozen].0,
+        "raised at frame {k_frozen}'s sample"
+    );
+    // Exactly these two transitions: nothing else is wrong with this stream.
+    assert_eq!(
+        msgs.iter().map(|m| m.raised.clone()).collect::<Vec<_>>(),
+        [
+            vec!["over_temperature".to_owned()],
+            vec!["rpm_frozen".to_owned()]
+        ]
+    );
+    // Live view (stdout is not a terminal: one status line per interval) and end summary.
+    assert!(
+        stdout.contains("| checks: over_temperature, rpm_frozen"),
+        "{stdout}"
+    );
+    assert!(
+        stderr.contains("raised during the run: over_temperature, rpm_frozen"),
+        "{stderr}"
     );
 }

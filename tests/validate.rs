@@ -8,6 +8,8 @@
 //! (`testdata/thesis/savitsky_vs_free_running.csv`) and the thesis program output
 //! (`testdata/thesis/savitsky_program_output.csv`, thesis Appendix F).
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -253,6 +255,148 @@ fn bad_segments_are_reported_with_the_line() {
     let msg = String::from_utf8(out.stderr).unwrap();
     assert!(
         msg.contains("bad.csv: line 3: column drag_n: \"oops\""),
+        "{msg}"
+    );
+}
+
+/// The flags column on the shipped thesis run (logs/thesis-model, synthesised from thesis
+/// Table 6.39): `replay --segments --checks`, then `validate --checks`. Every segment lists the
+/// check flags of its span, the same as the replay's own per-segment report; the low-speed
+/// segments carry `speed_out_of_range` and the segments where thesis Table 6.40 shows the gap
+/// between measurement and prediction carry `drag_out_of_band` (expectations shared with
+/// tests/checks.rs: `common::ThesisExpectations`).
+#[test]
+fn shipped_thesis_run_segments_list_their_check_flags() {
+    let dir = tempfile::tempdir().unwrap();
+    let seg = dir.path().join("segments.csv");
+    let checks = dir.path().join("checks.csv");
+    let report = dir.path().join("report.csv");
+    let (seg_s, checks_s, report_s) = (
+        seg.to_str().unwrap(),
+        checks.to_str().unwrap(),
+        report.to_str().unwrap(),
+    );
+    let replay = common::wigbench(&[
+        "replay",
+        "--vehicle",
+        "logs/thesis-model/vehicle.toml",
+        "kiss:0=logs/thesis-model/esc0.csv",
+        "kiss:1=logs/thesis-model/esc1.csv",
+        "nmea=logs/thesis-model/gps.csv",
+        "--segments",
+        seg_s,
+        "--checks",
+        checks_s,
+    ]);
+    // The replay's own report: "  segment N (a-b s): flags x, y" (or "none").
+    let replay_flags: Vec<Vec<String>> = replay
+        .lines()
+        .filter(|l| l.starts_with("  segment "))
+        .map(|l| {
+            let list = l.split("flags ").nth(1).unwrap();
+            match list {
+                "none" => Vec::new(),
+                _ => list.split(", ").map(str::to_owned).collect(),
+            }
+        })
+        .collect();
+    let table = common::wigbench(&[
+        "validate",
+        "--vehicle",
+        "logs/thesis-model/vehicle.toml",
+        "--segments",
+        seg_s,
+        "--checks",
+        checks_s,
+        "--csv",
+        report_s,
+    ]);
+    assert!(table.contains("savitsky  | checks"), "{table}");
+    let rows = read_csv(&report);
+    // The 17 steps of Table 6.39 (tests/replay.rs).
+    assert_eq!(rows.len(), 17, "{table}");
+    assert_eq!(replay_flags.len(), rows.len(), "{replay}");
+    let expect = common::ThesisExpectations::load();
+    let (mut out_of_range, mut out_of_band, mut in_band) = (0, 0, 0);
+    for (row, from_replay) in rows.iter().zip(&replay_flags) {
+        let flags: Vec<String> = row["flags"]
+            .split(';')
+            .filter(|x| !x.is_empty())
+            .map(str::to_owned)
+            .collect();
+        assert_eq!(&flags, from_replay, "{row:?}");
+        let kn = f(row, "speed_kn");
+        let step = expect.nearest_step(kn);
+        assert!((kn - step).abs() < 0.3, "{kn} kn is no thesis step");
+        let Some(e) = expect.at(step) else { continue };
+        let has = |x: &str| flags.iter().any(|g| g == x);
+        assert_eq!(
+            has("speed_out_of_range"),
+            e.out_of_range,
+            "{step} kn: {flags:?} ({})",
+            e.note
+        );
+        if e.out_of_range {
+            out_of_range += 1;
+            continue;
+        }
+        let Some(band) = e.out_of_band else { continue };
+        assert_eq!(
+            has("drag_out_of_band"),
+            band,
+            "{step} kn: {flags:?} ({})",
+            e.note
+        );
+        if band {
+            out_of_band += 1;
+        } else {
+            in_band += 1;
+        }
+    }
+    assert!(
+        out_of_range >= 1 && out_of_band >= 1,
+        "both effects checked"
+    );
+    eprintln!("checked: {out_of_range} out of range, {out_of_band} out of band, {in_band} in band");
+}
+
+#[test]
+fn checks_need_segment_spans_and_a_valid_checks_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let seg = dir.path().join("segments.csv");
+    thesis_segments(&seg); // no start_s / end_s
+    let checks = dir.path().join("checks.csv");
+    std::fs::write(&checks, "time_s,active,raised,cleared,reason\n1.5,,,,\n").unwrap();
+    let run = |seg: &Path| {
+        wigbench(&[
+            "validate",
+            "--vehicle",
+            "logs/thesis-model/vehicle.toml",
+            "--segments",
+            seg.to_str().unwrap(),
+            "--checks",
+            checks.to_str().unwrap(),
+        ])
+    };
+    let out = run(&seg);
+    assert_eq!(out.status.code(), Some(2));
+    let msg = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        msg.contains("segments.csv: line 2: the segment has no start_s/end_s"),
+        "{msg}"
+    );
+    let seg2 = dir.path().join("timed.csv");
+    std::fs::write(&seg2, "start_s,end_s,speed_mps,drag_n\n0,5,4.1,17.5\n").unwrap();
+    std::fs::write(
+        &checks,
+        "time_s,active,raised,cleared,reason\n1.5,warm,,,\n",
+    )
+    .unwrap();
+    let out = run(&seg2);
+    assert_eq!(out.status.code(), Some(2));
+    let msg = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        msg.contains("checks.csv: line 2: unknown flag \"warm\""),
         "{msg}"
     );
 }

@@ -5,12 +5,17 @@
 //! ```text
 //! cargo bench -p host-tools --bench checker
 //! ```
-//! Samples: the synthesised thesis run (two KISS ESC streams and NMEA speed, the
-//! `replay::synth` generator with firmware-core emit for KISS; the GPS fixes are fed as
-//! samples directly) decoded once, then replayed `REPEAT` times through
+//! Samples: a deterministic thesis-like stream built in memory on the timing of the
+//! `replay::synth` profile (thesis Table 6.39 steps: two motors every 32 ms with a small RPM
+//! wobble, GPS speed at about 5 Hz), replayed `REPEAT` times through
 //! (a) the baseline: read each sample's fields and sum them;
 //! (b) the firmware loop: `Checker::on_sample`, `DragEstimator::update` + `point_at` +
-//!     `Checker::on_drag` for every sample.
+//!     `Checker::on_drag` for every sample;
+//! (c) the host runner `CheckRunner::on_sample_with_drag`, what `wigbench ingest` runs per
+//!     live sample (the firmware loop plus the transition bookkeeping).
+//!
+//! Each figure is the best of `REPEAT` passes (the least disturbed by the other jobs on the
+//! machine), in ns per sample.
 
 use std::hint::black_box;
 use std::path::Path;
@@ -20,7 +25,7 @@ use firmware_core::calibration::Calibration;
 use firmware_core::checks::{Checker, PredictionTable, StabilityTable};
 use firmware_core::drag::{DragConfig, DragEstimator};
 use firmware_core::sample::{Protocol, Sample};
-use wigbench::checks::{BuiltTables, build_tables};
+use wigbench::checks::{BuiltTables, CheckRunner, build_tables};
 use wigbench::vehicle::Vehicle;
 
 const REPEAT: usize = 20;
@@ -59,6 +64,17 @@ fn samples() -> Vec<Sample> {
     out
 }
 
+/// Best time of `REPEAT` passes of `pass` over `n` samples, ns per sample.
+fn best_ns(n: usize, mut pass: impl FnMut()) -> f64 {
+    (0..REPEAT)
+        .map(|_| {
+            let t0 = Instant::now();
+            pass();
+            t0.elapsed().as_secs_f64() * 1e9 / n as f64
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
 fn main() {
     let v = Vehicle::load(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("../logs/thesis-model/vehicle.toml"),
@@ -66,32 +82,29 @@ fn main() {
     .expect("thesis vehicle");
     let built = build_tables(&v, &[0, 1]).expect("tables");
     let samples = samples();
-    let n = samples.len() * REPEAT;
+    let n = samples.len();
 
-    // Baseline: only read the samples.
-    let t0 = Instant::now();
-    let mut acc = 0.0;
-    for _ in 0..REPEAT {
+    // (a) Baseline: only read the samples.
+    let base = best_ns(n, || {
+        let mut acc = 0.0;
         for s in &samples {
             let s = black_box(s);
             acc += s.time_s.unwrap_or(0.0) + s.rpm.unwrap_or(0.0) + s.speed_mps.unwrap_or(0.0);
         }
-    }
-    black_box(acc);
-    let base = t0.elapsed().as_secs_f64() * 1e9 / n as f64;
+        black_box(acc);
+    });
 
-    // The firmware loop.
+    // (b) The firmware loop.
     let mut cfg = DragConfig::sequential(2, 0.98, 0.5).expect("config");
     cfg.channels = built.config.channels;
-    let t0 = Instant::now();
-    let mut flags = 0u32;
-    for _ in 0..REPEAT {
+    let with = best_ns(n, || {
         let mut checker = Checker::new(
             built.config,
             built.prediction.clone(),
             built.stability.clone(),
         );
         let mut drag = DragEstimator::new(cfg, Calibration::thesis_line());
+        let mut flags = 0u32;
         for s in &samples {
             let s = black_box(s);
             let mut f = checker.on_sample(s);
@@ -101,20 +114,32 @@ fn main() {
             }
             flags ^= f.0;
         }
-    }
-    black_box(flags);
-    let with = t0.elapsed().as_secs_f64() * 1e9 / n as f64;
+        black_box(flags);
+    });
 
-    println!("checker bench: {} samples x {REPEAT}", samples.len());
+    // (c) The host runner of `wigbench ingest`.
+    let mut transitions = 0;
+    let host = best_ns(n, || {
+        let mut r = CheckRunner::new(&built, 0.98).with_estimator(Calibration::thesis_line(), 0.5);
+        for s in &samples {
+            black_box(r.on_sample_with_drag(black_box(s)));
+        }
+        transitions = r.transitions().len();
+    });
+
+    println!("checker bench: {n} samples, best of {REPEAT} passes");
     println!("baseline (read only):          {base:8.2} ns/sample");
     println!("checker + drag estimate:       {with:8.2} ns/sample");
     println!(
-        "checker cost (minus baseline): {:8.2} ns/sample",
+        "checker cost (minus baseline): {:8.2} ns/sample (target < 1000)",
         with - base
     );
     println!(
         "ratio checker/baseline:        {:8.1}x",
         with / base.max(1e-9)
+    );
+    println!(
+        "host CheckRunner (ingest):     {host:8.2} ns/sample ({transitions} transitions per pass)"
     );
     println!(
         "table memory: PredictionTable {} B, StabilityTable {} B, whole Checker {} B (target < 16384 B)",

@@ -19,8 +19,8 @@ pub mod samples;
 pub mod tables;
 
 pub use config::ChecksSection;
-pub use output::{CHECKS_SCHEMA, CheckMessage, ChecksCsv};
-pub use runner::{CheckRunner, Transition};
+pub use output::{CHECKS_SCHEMA, CheckMessage, ChecksCsv, read_checks_csv};
+pub use runner::{CheckRunner, Transition, flags_between};
 pub use tables::{BuiltTables, build_tables, reason_names};
 
 use crate::vehicle::VehicleError;
@@ -50,6 +50,24 @@ pub enum ChecksError {
     /// A table could not be filled.
     #[error("{0}")]
     Table(String),
+    /// Reading a checks CSV failed.
+    #[error("{}: cannot read checks CSV: {error}", path.display())]
+    Input {
+        /// File path.
+        path: std::path::PathBuf,
+        /// Cause.
+        error: std::io::Error,
+    },
+    /// A line of a checks CSV is wrong.
+    #[error("{}: line {line}: {message}", path.display())]
+    Parse {
+        /// File path.
+        path: std::path::PathBuf,
+        /// Line number (1-based, header = line 1).
+        line: usize,
+        /// What is wrong and what was expected.
+        message: String,
+    },
     /// Writing the checks CSV failed.
     #[error("{}: cannot write: {error}", path.display())]
     Output {

@@ -5,6 +5,9 @@
 //! `time_s,active,raised,cleared,reason`; the flag lists are the stable flag names
 //! (`firmware_core::checks::Flags::NAMES`) joined by `|` (empty when none); `reason` lists
 //! the Savitsky reasons of `speed_out_of_range` (see [`super::tables`]).
+//!
+//! [`read_checks_csv`] reads such a file back into transitions (`wigbench validate --checks`);
+//! a wrong header, field count, time or name is an error naming the file and the line.
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -14,7 +17,9 @@ use serde::Serialize;
 
 use super::ChecksError;
 use super::runner::Transition;
+use super::tables::reason_bit;
 use crate::recording::JsonSchema;
+use firmware_core::checks::Flags;
 
 /// `/checks` message: one flag transition.
 #[derive(Debug, Clone, Serialize, serde::Deserialize, PartialEq)]
@@ -111,6 +116,14 @@ impl ChecksCsv {
         })
     }
 
+    /// Flush what was written so far (the file stays open).
+    pub fn flush(&mut self) -> Result<(), ChecksError> {
+        self.out.flush().map_err(|error| ChecksError::Output {
+            path: self.path.clone(),
+            error,
+        })
+    }
+
     /// Flush.
     pub fn finish(mut self) -> Result<(), ChecksError> {
         self.out.flush().map_err(|error| ChecksError::Output {
@@ -118,4 +131,155 @@ impl ChecksCsv {
             error,
         })
     }
+}
+
+/// Read a checks CSV (as [`ChecksCsv`] writes it) back into transitions, in file order.
+pub fn read_checks_csv(path: &Path) -> Result<Vec<Transition>, ChecksError> {
+    let text = std::fs::read_to_string(path).map_err(|error| ChecksError::Input {
+        path: path.to_owned(),
+        error,
+    })?;
+    parse_checks_csv(&text, path)
+}
+
+/// Parse the text of a checks CSV; `path` is used in messages.
+pub fn parse_checks_csv(text: &str, path: &Path) -> Result<Vec<Transition>, ChecksError> {
+    let err = |line: usize, message: String| ChecksError::Parse {
+        path: path.to_owned(),
+        line,
+        message,
+    };
+    let mut lines = text.lines().map(|l| l.trim_end_matches('\r'));
+    match lines.next() {
+        Some(h) if h == CSV_HEADER => {}
+        h => {
+            return Err(err(
+                1,
+                format!(
+                    "header {:?}: expected {CSV_HEADER:?} (a checks CSV of `wigbench replay --checks`)",
+                    h.unwrap_or("")
+                ),
+            ));
+        }
+    }
+    let mut out = Vec::new();
+    for (i, l) in lines.enumerate() {
+        let n = i + 2;
+        if l.is_empty() {
+            continue;
+        }
+        let f: Vec<&str> = l.split(',').collect();
+        if f.len() != 5 {
+            return Err(err(
+                n,
+                format!("{} fields: expected 5 ({CSV_HEADER})", f.len()),
+            ));
+        }
+        let time_s: f64 = f[0]
+            .parse()
+            .ok()
+            .filter(|t: &f64| t.is_finite())
+            .ok_or_else(|| err(n, format!("time_s {:?}: expected a finite number", f[0])))?;
+        let flags = |k: usize| -> Result<Flags, ChecksError> {
+            let mut acc = Flags::NONE;
+            for name in f[k].split('|').filter(|x| !x.is_empty()) {
+                let flag = Flags::NAMES
+                    .iter()
+                    .find(|(_, fname)| *fname == name)
+                    .map(|(flag, _)| *flag)
+                    .ok_or_else(|| {
+                        err(
+                            n,
+                            format!("unknown flag {name:?}: expected one of the check flag names"),
+                        )
+                    })?;
+                acc = acc.union(flag);
+            }
+            Ok(acc)
+        };
+        let mut reason = 0u16;
+        for name in f[4].split('|').filter(|x| !x.is_empty()) {
+            reason |= reason_bit(name).ok_or_else(|| {
+                err(
+                    n,
+                    format!(
+                        "unknown reason {name:?}: expected a Savitsky flag name or outside_table"
+                    ),
+                )
+            })?;
+        }
+        out.push(Transition {
+            time_s,
+            active: flags(1)?,
+            raised: flags(2)?,
+            cleared: flags(3)?,
+            reason,
+        });
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_round_trip_and_errors_name_the_line() {
+        let t = [
+            Transition {
+                time_s: 0.1 + 0.2,
+                active: Flags::SPEED_OUT_OF_RANGE.union(Flags::RPM_FROZEN),
+                raised: Flags::SPEED_OUT_OF_RANGE.union(Flags::RPM_FROZEN),
+                cleared: Flags::NONE,
+                reason: REASON_CV_AND_TABLE,
+            },
+            Transition {
+                time_s: 12.5,
+                active: Flags::DRAG_OUT_OF_BAND,
+                raised: Flags::DRAG_OUT_OF_BAND,
+                cleared: Flags::SPEED_OUT_OF_RANGE.union(Flags::RPM_FROZEN),
+                reason: 0,
+            },
+        ];
+        let mut text = format!("{CSV_HEADER}\n");
+        for x in &t {
+            text.push_str(&csv_line(x));
+            text.push('\n');
+        }
+        assert_eq!(
+            text.lines().nth(1),
+            Some(
+                "0.30000000000000004,speed_out_of_range|rpm_frozen,speed_out_of_range|rpm_frozen,,cv_below_range|outside_table"
+            )
+        );
+        let back = parse_checks_csv(&text, Path::new("c.csv")).unwrap();
+        assert_eq!(back, t);
+        for (bad, msg) in [
+            ("time,active\n", "c.csv: line 1: header"),
+            (
+                "time_s,active,raised,cleared,reason\n1,,,\n",
+                "c.csv: line 2: 4 fields",
+            ),
+            (
+                "time_s,active,raised,cleared,reason\n1,,,,\nx,,,,\n",
+                "c.csv: line 3: time_s \"x\"",
+            ),
+            (
+                "time_s,active,raised,cleared,reason\n1,hot,,,\n",
+                "c.csv: line 2: unknown flag \"hot\"",
+            ),
+            (
+                "time_s,active,raised,cleared,reason\n1,,,,bogus\n",
+                "c.csv: line 2: unknown reason \"bogus\"",
+            ),
+        ] {
+            let e = parse_checks_csv(bad, Path::new("c.csv"))
+                .unwrap_err()
+                .to_string();
+            assert!(e.starts_with(msg), "{e}");
+        }
+    }
+
+    /// `cv_below_range` (Savitsky flag 0, bit 0) and `outside_table` (bit 15).
+    const REASON_CV_AND_TABLE: u16 = 1 | (1 << 15);
 }

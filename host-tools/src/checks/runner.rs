@@ -193,16 +193,7 @@ impl CheckRunner {
 
     /// Union of the flags active at any time in `[start_s, end_s]`.
     pub fn flags_between(&self, start_s: f64, end_s: f64) -> Flags {
-        let before = self
-            .transitions
-            .iter()
-            .take_while(|t| t.time_s <= start_s)
-            .last()
-            .map_or(Flags::NONE, |t| t.active);
-        self.transitions
-            .iter()
-            .filter(|t| t.time_s > start_s && t.time_s <= end_s)
-            .fold(before, |acc, t| acc.union(t.active))
+        flags_between(&self.transitions, start_s, end_s)
     }
 
     /// One line: the flags raised during the run and the flags active at the end.
@@ -222,6 +213,24 @@ impl CheckRunner {
             list(self.active)
         )
     }
+}
+
+/// Union of the flags active at any time in `[start_s, end_s]`, from `transitions` in time
+/// processing order (as a runner keeps them, or as read back from a checks CSV): the flags in
+/// force at `start_s` (those of the last transition at or before it) plus those of every
+/// transition inside. The replay's row checks run a little behind its sample checks, so the
+/// times need not be sorted; the last transition *in processing order* at or before
+/// `start_s` is taken.
+pub fn flags_between(transitions: &[Transition], start_s: f64, end_s: f64) -> Flags {
+    let before = transitions
+        .iter()
+        .rev()
+        .find(|t| t.time_s <= start_s)
+        .map_or(Flags::NONE, |t| t.active);
+    transitions
+        .iter()
+        .filter(|t| t.time_s > start_s && t.time_s <= end_s)
+        .fold(before, |acc, t| acc.union(t.active))
 }
 
 /// A replay row as a [`DragPoint`] (`None` without drag).

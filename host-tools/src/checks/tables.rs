@@ -61,6 +61,17 @@ pub fn reason_names(bits: u16) -> Vec<&'static str> {
     v
 }
 
+/// The reason bit named `name` (the inverse of [`reason_names`]); `None` for an unknown name.
+pub fn reason_bit(name: &str) -> Option<u16> {
+    if name == "outside_table" {
+        return Some(REASON_OUTSIDE_TABLE);
+    }
+    Flag::ALL
+        .iter()
+        .find(|f| f.name() == name)
+        .map(|f| 1u16 << (*f as u8))
+}
+
 /// The reason bits of a Savitsky result: its invalidating flags.
 pub fn reason_bits(flags: firmware_core::hydro::Flags) -> u16 {
     flags

@@ -1,4 +1,8 @@
 //! `wigbench ingest`: live serial capture from the bench to MCAP (+ CSV), with a live view.
+//!
+//! With `--vehicle` (with a `[hull]`) the on-the-fly checks run on the live samples: active
+//! flags in the live view and the end summary, transitions on MCAP `/checks` and, with
+//! `--checks FILE`, in a checks CSV (the format of `wigbench replay --checks`).
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -10,6 +14,7 @@ use anyhow::{Context, bail};
 use firmware_core::calibration::Calibration;
 use firmware_core::sample::{MotorConfig, Protocol};
 use wigbench::decode::{MotorMap, decoder_for};
+use wigbench::ingest::checks::LiveChecks;
 use wigbench::ingest::record::FileSink;
 use wigbench::ingest::session::{InputStatus, LiveInput, SessionTiming, StopReason, run_session};
 use wigbench::ingest::{PortSpec, default_baud};
@@ -49,6 +54,17 @@ pub struct Args {
     /// Samples CSV output.
     #[arg(long)]
     csv: Option<PathBuf>,
+    /// Checks CSV: one line per flag transition of the on-the-fly checks (needs --vehicle with
+    /// a [hull]; the flags also go to MCAP /checks and the live view).
+    #[arg(long, value_name = "CSV")]
+    checks: Option<PathBuf>,
+    /// Thrust calibration file (calib.toml) for the live thrust, drag and drag checks; default:
+    /// the thesis line T = 0.0003·RPM − 0.334 kgf per motor.
+    #[arg(long)]
+    calib: Option<PathBuf>,
+    /// Drag checks: longest an RPM or speed value is held without a new sample, s.
+    #[arg(long, default_value_t = 0.5)]
+    max_age: f64,
     /// Stop after this long (`60s`, `2m`, `500ms`); default: until Ctrl-C / SIGTERM.
     #[arg(long, value_parser = parse_duration)]
     duration: Option<Duration>,
@@ -85,7 +101,14 @@ pub fn parse_duration(s: &str) -> Result<Duration, String> {
     Ok(Duration::from_secs_f64(v * scale))
 }
 
-fn view(t: f64, status: &[InputStatus], cal: &Calibration, mfactor: f64, tty: bool) {
+fn view(
+    t: f64,
+    status: &[InputStatus],
+    cal: &Calibration,
+    mfactor: f64,
+    tty: bool,
+    checks: Option<&LiveChecks>,
+) {
     let mut thrust_total = 0.0;
     let mut lines = Vec::new();
     for s in status {
@@ -124,8 +147,12 @@ fn view(t: f64, status: &[InputStatus], cal: &Calibration, mfactor: f64, tty: bo
         for l in lines {
             println!("{l}");
         }
+        if let Some(c) = checks {
+            println!("checks: {}", c.status());
+        }
     } else {
-        println!("t={t:.1}s drag_n={drag:.3} | {}", lines.join(" | "));
+        let flags = checks.map_or(String::new(), |c| format!(" | checks: {}", c.status()));
+        println!("t={t:.1}s drag_n={drag:.3} | {}{flags}", lines.join(" | "));
     }
 }
 
@@ -175,6 +202,35 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if !(mfactor.is_finite() && mfactor > 0.0) {
         bail!("--mfactor must be a positive number");
     }
+    anyhow::ensure!(
+        args.max_age.is_finite() && args.max_age > 0.0,
+        "--max-age {}: expected a time > 0 s",
+        args.max_age
+    );
+    let cal = match &args.calib {
+        Some(p) => calib::CalibFile::load(p)?,
+        None => Calibration::thesis_line(),
+    };
+    // The motors the checks watch: the vehicle's, else every ESC input's channel.
+    let esc = |s: &&PortSpec| s.protocol != Protocol::Nmea;
+    let channels: Vec<u8> = match &vehicle {
+        Some(v) if !v.motors.is_empty() => v.motors.iter().map(|m| m.channel).collect(),
+        _ => specs.iter().filter(esc).map(|s| s.channel).collect(),
+    };
+    let runner = wigbench::checks::report::runner_for(
+        vehicle.as_ref(),
+        &channels,
+        mfactor,
+        args.checks.is_some(),
+    )?;
+    let live_checks = match runner {
+        Some(r) => Some(LiveChecks::new(
+            r.with_estimator(cal, args.max_age),
+            specs.iter().map(|s| esc(&s).then_some(s.channel)).collect(),
+            args.checks.as_deref(),
+        )?),
+        None => None,
+    };
     let mut inputs = Vec::new();
     for s in &specs {
         let decoder = decoder_for(s.protocol, s.channel, motors.get(s.channel))?;
@@ -186,6 +242,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         });
     }
     let mut sink = FileSink::create(args.output.as_deref(), args.csv.as_deref())?;
+    if let Some(c) = live_checks {
+        sink = sink.with_checks(c);
+    }
     let stop = Arc::new(AtomicBool::new(false));
     {
         let stop = stop.clone();
@@ -193,17 +252,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .context("cannot install the Ctrl-C/SIGTERM handler")?;
     }
     let tty = std::io::stdout().is_terminal();
-    let cal = Calibration::thesis_line();
     let every = Duration::from_secs_f64(args.status_interval.max(0.05));
     let timing = SessionTiming {
         duration: args.duration,
         wait_for_ports: args.wait_for_ports,
         status_every: every,
     };
-    let result = run_session(inputs, &mut sink, stop, timing, |t, st, _| {
-        view(t, st, &cal, mfactor, tty)
+    let result = run_session(inputs, &mut sink, stop, timing, |t, st, sink| {
+        view(t, st, &cal, mfactor, tty, sink.checks())
     });
     // Finish the files whatever happened: what was recorded is kept.
+    let checks = sink.take_checks().map(LiveChecks::finish);
     let finished = sink.finish();
     let (reason, status) = result?;
     let messages = finished?;
@@ -226,6 +285,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             s.stats.bytes_skipped,
             s.gaps
         );
+    }
+    if let Some((runner, error)) = checks {
+        eprintln!("{}", runner.summary());
+        if let Some(e) = error {
+            bail!("the recording is complete, but the checks CSV failed: {e}");
+        }
+        if let Some(p) = &args.checks {
+            eprintln!(
+                "wrote {} ({} transitions)",
+                p.display(),
+                runner.transitions().len()
+            );
+        }
     }
     Ok(())
 }

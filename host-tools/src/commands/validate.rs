@@ -1,8 +1,8 @@
 //! `wigbench validate`: measured drag of steady segments against the Savitsky + aerodynamic
 //! drag prediction.
 //!
-//! `wigbench validate --vehicle vehicle.toml --segments segments.csv [--plot drag.svg]
-//! [--csv report.csv]`
+//! `wigbench validate --vehicle vehicle.toml --segments segments.csv [--checks checks.csv]
+//! [--plot drag.svg] [--csv report.csv]`
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -11,7 +11,7 @@ use anyhow::Context;
 use wigbench::hydro::{AeroDragSection, HullParams};
 use wigbench::validate::curves::drag_curves;
 use wigbench::validate::plot::write_plot;
-use wigbench::validate::{Predictor, read_segments, write_csv, write_table};
+use wigbench::validate::{Predictor, attach_check_flags, read_segments, write_csv, write_table};
 use wigbench::vehicle::Vehicle;
 
 /// Flags of `wigbench validate`.
@@ -23,6 +23,10 @@ pub struct Args {
     /// Steady segments CSV as written by `wigbench replay` (columns speed_mps, drag_n, ...).
     #[arg(long)]
     segments: PathBuf,
+    /// Checks CSV of the same replay (`wigbench replay --checks`): list the on-the-fly check
+    /// flags active during each segment (table column `checks`, CSV column `flags`).
+    #[arg(long, value_name = "CSV")]
+    checks: Option<PathBuf>,
     /// Draw measured and predicted drag against speed here (.svg or .png), the valid
     /// Savitsky range shaded.
     #[arg(long)]
@@ -44,7 +48,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if segments.is_empty() {
         anyhow::bail!("{}: no segments", args.segments.display());
     }
-    let rows = predictor.compare(&segments);
+    let mut rows = predictor.compare(&segments);
+    if let Some(path) = &args.checks {
+        let transitions = wigbench::checks::read_checks_csv(path)?;
+        attach_check_flags(&mut rows, &transitions, &args.segments)?;
+    }
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
     write_table(&rows, &mut out)?;

@@ -5,6 +5,8 @@
 //!   lead costs a recorded gap, not the session.
 //! * [`session`]: the loop that receives those chunks, records the raw bytes, decodes them
 //!   and keeps the per-channel statistics of the live view.
+//! * [`record`]: the MCAP / CSV sink; [`checks`]: the on-the-fly checks it runs on every
+//!   recorded sample (MCAP `/checks`, checks CSV, flags in the live view).
 //!
 //! Time base: seconds since the start of the session, from a monotonic clock
 //! ([`std::time::Instant`]). Bytes inside one chunk are spread back from the chunk's arrival
@@ -14,6 +16,7 @@
 //! Errors never panic: a port that cannot be opened at start is an error naming the port; a
 //! port lost later is a recorded gap.
 
+pub mod checks;
 pub mod port;
 pub mod record;
 pub mod session;

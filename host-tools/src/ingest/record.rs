@@ -1,7 +1,9 @@
 //! The recording side of a live session: MCAP (raw bytes, decoded samples, port events) and
 //! an optional samples CSV. Shapes and topics are those of `wigbench replay`
 //! ([`crate::recording`]): `/raw/<input>`, `/esc/<channel>`, `/gps`, plus `/ingest/events`
-//! for ports lost and reopened, so a gap in the data is visible in the file.
+//! for ports lost and reopened, so a gap in the data is visible in the file; with
+//! [`FileSink::with_checks`] also `/checks` (the on-the-fly checks, [`super::checks`]), each
+//! sample being recorded before the checks see it.
 //!
 //! Durability: [`IngestSink::checkpoint`] closes the current MCAP chunk and flushes it and the
 //! CSV to disk, so a killed process leaves files readable up to the last checkpoint.
@@ -13,6 +15,9 @@ use std::path::{Path, PathBuf};
 use firmware_core::sample::{Protocol, Sample};
 use serde::Serialize;
 
+use firmware_core::stream::FramerStats;
+
+use super::checks::LiveChecks;
 use super::port::PortEvent;
 use super::session::IngestSink;
 use crate::decode::{OutputFormat, SampleWriter};
@@ -64,6 +69,7 @@ pub struct FileSink {
     pub samples: u64,
     /// Raw chunks recorded.
     pub raw_chunks: u64,
+    checks: Option<LiveChecks>,
 }
 
 impl FileSink {
@@ -90,7 +96,24 @@ impl FileSink {
             csv,
             samples: 0,
             raw_chunks: 0,
+            checks: None,
         })
+    }
+
+    /// Run `checks` on every recorded sample (MCAP `/checks`, their CSV).
+    pub fn with_checks(mut self, checks: LiveChecks) -> FileSink {
+        self.checks = Some(checks);
+        self
+    }
+
+    /// The checks, if any (live view).
+    pub fn checks(&self) -> Option<&LiveChecks> {
+        self.checks.as_ref()
+    }
+
+    /// Take the checks out (before [`FileSink::finish`], to finish their CSV and report).
+    pub fn take_checks(&mut self) -> Option<LiveChecks> {
+        self.checks.take()
     }
 
     /// Finish both files (MCAP summary and footer; CSV flush). Returns MCAP messages written.
@@ -135,6 +158,16 @@ impl IngestSink for FileSink {
                 source,
             })?;
         }
+        if let Some(c) = self.checks.as_mut() {
+            c.on_sample(s, self.recorder.as_mut())?;
+        }
+        Ok(())
+    }
+
+    fn stats(&mut self, input: usize, time_s: f64, stats: &FramerStats) -> Result<(), RecordError> {
+        if let Some(c) = self.checks.as_mut() {
+            c.on_stats(input, time_s, stats, self.recorder.as_mut())?;
+        }
         Ok(())
     }
 
@@ -167,6 +200,9 @@ impl IngestSink for FileSink {
     }
 
     fn checkpoint(&mut self) -> Result<(), RecordError> {
+        if let Some(c) = self.checks.as_mut() {
+            c.checkpoint();
+        }
         if let Some(r) = self.recorder.as_mut() {
             r.flush()?;
         }

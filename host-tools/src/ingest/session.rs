@@ -49,6 +49,16 @@ pub trait IngestSink {
         label: &str,
         event: &PortEvent,
     ) -> Result<(), Self::Error>;
+    /// The framer counters of input `input` after the chunk that arrived at `time_s` was
+    /// decoded (for the checksum-rate check). Default: ignored.
+    fn stats(
+        &mut self,
+        _input: usize,
+        _time_s: f64,
+        _stats: &FramerStats,
+    ) -> Result<(), Self::Error> {
+        Ok(())
+    }
     /// Make everything so far durable (called about once a second).
     fn checkpoint(&mut self) -> Result<(), Self::Error>;
 }
@@ -224,6 +234,7 @@ pub fn run_session<S: IngestSink>(
                 if let Some(e) = err {
                     return Err(sink_err(e));
                 }
+                sink.stats(i, *time_s, &status[i].stats).map_err(sink_err)?;
             }
             PortEvent::Lost { port: i, .. } => {
                 let i = *i;
@@ -298,6 +309,8 @@ pub fn run_session<S: IngestSink>(
         if let Some(e) = err {
             return Err(sink_err(e));
         }
+        sink.stats(i, last_byte_time[i], &status[i].stats)
+            .map_err(sink_err)?;
     }
     sink.checkpoint().map_err(sink_err)?;
     Ok((reason, status))

@@ -10,6 +10,11 @@
 //! drag (positive: the prediction is too high). Points outside Savitsky's range are printed but
 //! marked, and left out of the summary statistics.
 //!
+//! With the on-the-fly checks of the same run (the checks CSV of `wigbench replay --checks`,
+//! [`attach_check_flags`]), every segment also lists the check flags active at any time in its
+//! span `[start_s, end_s]` ([`crate::checks::flags_between`]): a `flags` column in the CSV
+//! (flag names joined by `;`, empty when none) and a `checks` column in the table.
+//!
 //! Units: N and m/s inside; kgf and knots only as extra columns for comparison with the thesis.
 
 pub mod curves;
@@ -18,10 +23,12 @@ pub mod segments;
 
 use std::io::Write;
 
+use firmware_core::checks::Flags;
 use firmware_core::hydro::{Flag, SpeedResult};
 use firmware_core::units::{mps_to_knots, n_to_kgf};
 use serde::Serialize;
 
+use crate::checks::{Transition, flags_between};
 use crate::hydro::report::{FORM, status};
 use crate::hydro::{AeroDragSection, HullConfig};
 pub use segments::{Segment, SegmentsError, read_segments};
@@ -46,6 +53,8 @@ pub struct Comparison {
     pub aero_drag_n: Option<f64>,
     /// Predicted total drag, N (None when Savitsky has no numbers).
     pub predicted_n: Option<f64>,
+    /// On-the-fly check flags active during the segment (None: no checks given).
+    pub check_flags: Option<Flags>,
 }
 
 impl Comparison {
@@ -93,10 +102,35 @@ impl Predictor {
                     hydro,
                     aero_drag_n,
                     predicted_n,
+                    check_flags: None,
                 }
             })
             .collect()
     }
+}
+
+/// Set every row's [`Comparison::check_flags`] from the transitions of the run's checks: the
+/// flags active at any time in the segment's `[start_s, end_s]`. A segment without both times
+/// is an error naming the segments file and line (the flags need the segment's span).
+pub fn attach_check_flags(
+    rows: &mut [Comparison],
+    transitions: &[Transition],
+    segments_path: &std::path::Path,
+) -> Result<(), SegmentsError> {
+    for r in rows.iter_mut() {
+        let (Some(a), Some(b)) = (r.segment.start_s, r.segment.end_s) else {
+            return Err(SegmentsError::NoSpan {
+                path: segments_path.to_owned(),
+                line: r.segment.line,
+            });
+        };
+        r.check_flags = Some(flags_between(transitions, a, b));
+    }
+    Ok(())
+}
+
+fn flag_list(f: Flags, sep: &str) -> String {
+    f.names().collect::<Vec<_>>().join(sep)
 }
 
 /// Summary over the segments whose Savitsky point is valid.
@@ -172,6 +206,10 @@ pub struct ReportRecord {
     pub measured_drag_kgf: f64,
     /// Predicted total, kgf.
     pub predicted_drag_kgf: Option<f64>,
+    /// On-the-fly check flags active during the segment, `;`-separated (column present only
+    /// when the checks were given).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub flags: Option<String>,
 }
 
 impl From<&Comparison> for ReportRecord {
@@ -201,6 +239,7 @@ impl From<&Comparison> for ReportRecord {
             deviation_pct: c.deviation_pct(),
             measured_drag_kgf: n_to_kgf(c.segment.drag_n),
             predicted_drag_kgf: c.predicted_n.map(n_to_kgf),
+            flags: c.check_flags.map(|f| flag_list(f, ";")),
         }
     }
 }
@@ -229,9 +268,10 @@ pub fn write_table<W: Write>(rows: &[Comparison], mut w: W) -> std::io::Result<(
         "# Measured drag vs prediction (layout of thesis Table 6.40). Savitsky: {FORM}; \
          deviation = predicted - measured"
     )?;
+    let checks = rows.iter().any(|r| r.check_flags.is_some());
     writeln!(
         w,
-        "{:>8} {:>9} {:>11} {:>8} {:>11} {:>9} {:>11} {:>8} {:>8} {:>12} {:>13}  savitsky",
+        "{:>8} {:>9} {:>11} {:>8} {:>11} {:>9} {:>11} {:>8} {:>8} {:>12} {:>13}  savitsky{}",
         "speed_kn",
         "speed_mps",
         "measured_n",
@@ -243,11 +283,12 @@ pub fn write_table<W: Write>(rows: &[Comparison], mut w: W) -> std::io::Result<(
         "dev_pct",
         "measured_kgf",
         "predicted_kgf",
+        if checks { "  | checks" } else { "" },
     )?;
     for r in rows {
         writeln!(
             w,
-            "{:>8.2} {:>9.3} {:>11.3} {} {} {} {} {} {} {:>12.4} {}  {}",
+            "{:>8.2} {:>9.3} {:>11.3} {} {} {} {} {} {} {:>12.4} {}  {}{}",
             mps_to_knots(r.segment.speed_mps),
             r.segment.speed_mps,
             r.segment.drag_n,
@@ -260,6 +301,11 @@ pub fn write_table<W: Write>(rows: &[Comparison], mut w: W) -> std::io::Result<(
             n_to_kgf(r.segment.drag_n),
             num(r.predicted_n.map(n_to_kgf), 13, 4),
             status(&r.hydro),
+            match r.check_flags {
+                Some(f) if f.is_empty() => "  | none".to_owned(),
+                Some(f) => format!("  | {}", flag_list(f, ", ")),
+                None => String::new(),
+            },
         )?;
     }
     let s = summary(rows);

@@ -58,6 +58,16 @@ pub enum SegmentsError {
         /// Column name.
         column: &'static str,
     },
+    /// The check flags of a segment need its span.
+    #[error(
+        "{path}: line {line}: the segment has no start_s/end_s: the check flags need the segment's span (use the segments CSV of `wigbench replay`)"
+    )]
+    NoSpan {
+        /// File.
+        path: PathBuf,
+        /// Line.
+        line: u64,
+    },
     /// A value is not a number.
     #[error("{path}: line {line}: column {column}: {value:?} is not {expected}")]
     Value {
