@@ -29,7 +29,6 @@ pub struct LiveChecks {
     csv: Option<ChecksCsv>,
     csv_error: Option<ChecksError>,
     topic: Option<ChannelId>,
-    written: u64,
 }
 
 impl LiveChecks {
@@ -46,7 +45,6 @@ impl LiveChecks {
             csv: csv.map(ChecksCsv::create).transpose()?,
             csv_error: None,
             topic: None,
-            written: 0,
         })
     }
 
@@ -78,15 +76,10 @@ impl LiveChecks {
             };
             rec.write(id, t.time_s, &CheckMessage::from(&t))?;
         }
-        if let Some(csv) = self.csv.as_mut() {
-            match csv.write(&t) {
-                Ok(()) => self.written += 1,
-                Err(e) => {
-                    // Stop the checks CSV, keep recording.
-                    self.csv_error.get_or_insert(e);
-                    self.csv = None;
-                }
-            }
+        if let Some(Err(e)) = self.csv.as_mut().map(|csv| csv.write(&t)) {
+            // Stop the checks CSV, keep recording.
+            self.csv_error.get_or_insert(e);
+            self.csv = None;
         }
         Ok(())
     }
@@ -124,11 +117,6 @@ impl LiveChecks {
                 self.csv = None;
             }
         }
-    }
-
-    /// Transitions written to the checks CSV so far.
-    pub fn csv_lines(&self) -> u64 {
-        self.written
     }
 
     /// Finish the checks CSV. Returns the runner and the first checks-CSV error, if any.
