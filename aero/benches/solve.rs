@@ -80,6 +80,20 @@ fn main() -> Result<(), aero::Error> {
         5.9 / e2e
     );
 
+    // Ablation: the same case solving every ring (mirror symmetry not used).
+    let mut full_ac = ac.clone();
+    full_ac.symmetric = false;
+    let t0 = Instant::now();
+    let (rf, tf) = full_ac.sweep(&[4.0], &[Some(0.1)], Method::Image)?;
+    println!(
+        "  without mirror symmetry ({n} unknowns solved): {:.3} s; assembly {:.3}, LU {:.3}, loads {:.3} [CL {:.5}]",
+        t0.elapsed().as_secs_f64(),
+        tf.assembly.as_secs_f64(),
+        tf.factorisation.as_secs_f64(),
+        tf.loads.as_secs_f64(),
+        rf[0].cl
+    );
+
     // α sweep out of ground effect: one LU, 6 right-hand sides.
     let t0 = Instant::now();
     let (_, ts) = ac.sweep(&[0.0, 2.0, 4.0, 6.0, 8.0, 10.0], &[None], Method::Image)?;

@@ -24,7 +24,10 @@ use firmware_core::aero::AeroError;
 
 pub use case::{Aircraft, CaseResult, Derivatives, Method};
 pub use mesh::{Lattice, SurfaceMesh};
-pub use solver::{AUTO_PLAIN_BELOW, LuBackend, Solver, Timings, assemble, near_field};
+pub use solver::{
+    AUTO_PLAIN_BELOW, LuBackend, Solver, Timings, assemble, induced_velocity_simd,
+    influence_row_simd, near_field,
+};
 
 /// Errors of the host aero crate.
 #[derive(Debug, thiserror::Error)]

@@ -8,7 +8,7 @@ use faer::linalg::solvers::PartialPivLu;
 use faer::prelude::Solve;
 use firmware_core::aero::AeroError;
 use firmware_core::aero::geometry::Panel;
-use firmware_core::aero::lattice::{self, Field, NodeR};
+use firmware_core::aero::lattice::{self, Field, SCRATCH_PER_NODE, SurfaceLattice};
 use firmware_core::aero::loads::{self, ForceSegments, Forces};
 use firmware_core::aero::vec3::Vec3;
 use rayon::prelude::*;
@@ -37,19 +37,20 @@ pub fn assemble_with(
     let n = panels.len();
     let mut a = vec![0.0; n * n];
     let max_nodes = lat.max_nodes();
+    let arch = pulp::Arch::new();
     a.par_chunks_mut(n.max(1))
         .zip(panels.par_iter())
         .try_for_each_init(
-            || (vec![NodeR::default(); max_nodes], vec![0.0; full]),
+            || (vec![0.0; SCRATCH_PER_NODE * max_nodes], vec![0.0; full]),
             |(scratch, wide), (row, p)| -> Result<(), AeroError> {
-                match sym {
-                    Some(s) => {
-                        lattice::influence_row(&views, p.cp, p.normal, field, scratch, wide)?;
-                        s.fold(wide, row);
-                        Ok(())
-                    }
-                    None => lattice::influence_row(&views, p.cp, p.normal, field, scratch, row),
+                // The kernel is inlined into the dispatched closure, so it is compiled for the
+                // best instruction set found at run time (AVX2/FMA on x86-64).
+                let out: &mut [f64] = if sym.is_some() { wide } else { row };
+                influence_row_simd(arch, &views, p.cp, p.normal, field, scratch, out)?;
+                if let Some(s) = sym {
+                    s.fold(wide, row);
                 }
+                Ok(())
             },
         )?;
     Ok(a)
@@ -222,14 +223,15 @@ pub fn near_field(
         });
     }
     let max_nodes = lat.max_nodes();
+    let arch = pulp::Arch::new();
     let parts: Vec<Forces> = segs
         .par_chunks(64)
         .map_init(
-            || vec![NodeR::default(); max_nodes],
+            || vec![0.0; SCRATCH_PER_NODE * max_nodes],
             |scratch, chunk| {
                 let mut acc = Forces::default();
                 for (b, w) in chunk {
-                    let v = lattice::induced_velocity(&views, gamma, b.mid, field, scratch)?;
+                    let v = induced_velocity_simd(arch, &views, gamma, b.mid, field, scratch)?;
                     let mut one = Forces::default();
                     loads::add_segment(&mut one, b, vinf + v, reference);
                     acc.force += one.force * *w;
@@ -250,4 +252,86 @@ pub fn near_field(
         total.moment.z = 0.0;
     }
     Ok(total)
+}
+
+/// One influence row as a pulp operation: `with_simd` is monomorphised for, and inlined into,
+/// the instruction set pulp detects at run time (AVX2 + FMA on x86-64), so the core's
+/// kernel loops (all `#[inline(always)]`) are compiled for it.
+struct RowOp<'a, 'b> {
+    views: &'a [SurfaceLattice<'b>],
+    p: Vec3,
+    n: Vec3,
+    field: &'a Field,
+    scratch: &'a mut [f64],
+    row: &'a mut [f64],
+}
+
+impl pulp::WithSimd for RowOp<'_, '_> {
+    type Output = Result<(), AeroError>;
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        lattice::influence_row(
+            self.views,
+            self.p,
+            self.n,
+            self.field,
+            self.scratch,
+            self.row,
+        )
+    }
+}
+
+/// Induced velocity at one point as a pulp operation (see [`RowOp`]).
+struct VelocityOp<'a, 'b> {
+    views: &'a [SurfaceLattice<'b>],
+    gamma: &'a [f64],
+    p: Vec3,
+    field: &'a Field,
+    scratch: &'a mut [f64],
+}
+
+impl pulp::WithSimd for VelocityOp<'_, '_> {
+    type Output = Result<Vec3, AeroError>;
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        lattice::induced_velocity(self.views, self.gamma, self.p, self.field, self.scratch)
+    }
+}
+
+/// [`lattice::influence_row`] through the run-time detected instruction set.
+pub fn influence_row_simd(
+    arch: pulp::Arch,
+    views: &[SurfaceLattice],
+    p: Vec3,
+    n: Vec3,
+    field: &Field,
+    scratch: &mut [f64],
+    row: &mut [f64],
+) -> Result<(), AeroError> {
+    arch.dispatch(RowOp {
+        views,
+        p,
+        n,
+        field,
+        scratch,
+        row,
+    })
+}
+
+/// [`lattice::induced_velocity`] through the run-time detected instruction set.
+pub fn induced_velocity_simd(
+    arch: pulp::Arch,
+    views: &[SurfaceLattice],
+    gamma: &[f64],
+    p: Vec3,
+    field: &Field,
+    scratch: &mut [f64],
+) -> Result<Vec3, AeroError> {
+    arch.dispatch(VelocityOp {
+        views,
+        gamma,
+        p,
+        field,
+        scratch,
+    })
 }

@@ -10,11 +10,12 @@
 //! Ground: the plane z = 0 of the ground frame. Its image lattice (z → −z, circulation reversed)
 //! induces at p the mirror of what the real lattice induces at the mirrored point p'; so the
 //! image needs no second copy of the geometry, and adds no unknowns. Units: unit circulation,
-//! velocities in m/s per (m²/s). No allocation; `scratch` holds one entry per node.
+//! velocities in m/s per (m²/s). No allocation; `scratch` holds [`SCRATCH_PER_NODE`] values per
+//! node.
 
 use super::AeroError;
 use super::geometry::{Layout, Panel};
-use super::kernel::{segment_pre, semi_infinite_pre};
+use super::kernel::{inv_sqrt, segment_planes, semi_infinite_pre};
 use super::vec3::Vec3;
 
 /// Direction of the wake legs (ground frame: the freestream).
@@ -42,67 +43,190 @@ pub struct Field {
     pub core: f64,
 }
 
-/// Per-node scratch: r = p − node and 1/|r|.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct NodeR {
-    r: Vec3,
-    inv: f64,
+/// Scratch values per node: r = p − node (x, y, z) and 1/|r|, stored as four planes of
+/// `nodes` values each (structure of arrays), so the segment loops read contiguous memory.
+/// A scratch buffer for a surface of N nodes needs `SCRATCH_PER_NODE * N` values.
+pub const SCRATCH_PER_NODE: usize = 4;
+
+/// The four planes of a prepared scratch buffer.
+#[derive(Clone, Copy)]
+struct Planes<'a> {
+    x: &'a [f64],
+    y: &'a [f64],
+    z: &'a [f64],
+    inv: &'a [f64],
 }
 
-fn prepare(s: &SurfaceLattice, p: Vec3, scratch: &mut [NodeR]) -> Result<(), AeroError> {
+impl<'a> Planes<'a> {
+    /// Nodes `start..start + len` of every plane.
+    #[inline(always)]
+    fn range(&self, start: usize, len: usize) -> [&'a [f64]; 4] {
+        let r = start..start + len;
+        [
+            &self.x[r.clone()],
+            &self.y[r.clone()],
+            &self.z[r.clone()],
+            &self.inv[r],
+        ]
+    }
+
+    #[inline(always)]
+    fn node(&self, j: usize) -> (Vec3, f64) {
+        (Vec3::new(self.x[j], self.y[j], self.z[j]), self.inv[j])
+    }
+}
+
+/// Fill the scratch planes for field point `p` and return them.
+#[inline(always)]
+fn prepare<'a>(
+    s: &SurfaceLattice,
+    p: Vec3,
+    scratch: &'a mut [f64],
+) -> Result<Planes<'a>, AeroError> {
     let n = s.layout.nodes();
-    if scratch.len() < n || s.nodes.len() < n {
-        return Err(AeroError::BufferTooSmall { needed: n });
+    if scratch.len() < SCRATCH_PER_NODE * n || s.nodes.len() < n {
+        return Err(AeroError::BufferTooSmall {
+            needed: SCRATCH_PER_NODE * n,
+        });
     }
-    for (q, node) in scratch[..n].iter_mut().zip(&s.nodes[..n]) {
+    let (x, rest) = scratch.split_at_mut(n);
+    let (y, rest) = rest.split_at_mut(n);
+    let (z, rest) = rest.split_at_mut(n);
+    let inv = &mut rest[..n];
+    for (j, node) in s.nodes[..n].iter().enumerate() {
         let r = p - *node;
-        *q = NodeR {
-            r,
-            inv: 1.0 / libm::sqrt(r.norm2() + 1e-300),
-        };
+        x[j] = r.x;
+        y[j] = r.y;
+        z[j] = r.z;
+        inv[j] = inv_sqrt(r.norm2() + 1e-300);
     }
-    Ok(())
+    Ok(Planes { x, y, z, inv })
+}
+
+/// Chunk length of the stack buffers of the segment loops (lattice lines longer than this are
+/// processed in pieces).
+const CHUNK: usize = 64;
+
+/// Stack buffers of the segment loops, zeroed once per surface and point (not per line).
+struct Buffers {
+    v: [[f64; CHUNK]; 3],
+    g: [f64; CHUNK],
+}
+
+impl Buffers {
+    #[inline(always)]
+    fn new() -> Buffers {
+        Buffers {
+            v: [[0.0; CHUNK]; 3],
+            g: [0.0; CHUNK],
+        }
+    }
+}
+
+/// Normal-wash of the segments from node `a + i` to node `b + i` into `out[i]`.
+#[inline(always)]
+fn wash_line(
+    pl: &Planes,
+    a: usize,
+    b: usize,
+    n: Vec3,
+    core: f64,
+    bf: &mut Buffers,
+    out: &mut [f64],
+) {
+    let m = out.len().min(CHUNK);
+    segment_planes(pl.range(a, m), pl.range(b, m), core, &mut bf.v);
+    let [vx, vy, vz] = &bf.v;
+    for i in 0..m {
+        out[i] = vx[i] * n.x + vy[i] * n.y + vz[i] * n.z;
+    }
+}
+
+/// Velocities of the segments from node `a + i` to node `b + i` times the circulations in
+/// `bf.g[..m]`, summed (four partial sums in a fixed order, so the reduction vectorises and
+/// results do not depend on the instruction set).
+#[inline(always)]
+fn velocity_line(pl: &Planes, a: usize, b: usize, m: usize, core: f64, bf: &mut Buffers) -> Vec3 {
+    let m = m.min(CHUNK);
+    segment_planes(pl.range(a, m), pl.range(b, m), core, &mut bf.v);
+    // Lanes past m (up to the next multiple of 4) count as zero.
+    let m4 = m.div_ceil(4) * 4;
+    for lane in m..m4.min(CHUNK) {
+        bf.g[lane] = 0.0;
+        bf.v[0][lane] = 0.0;
+        bf.v[1][lane] = 0.0;
+        bf.v[2][lane] = 0.0;
+    }
+    let [vx, vy, vz] = &bf.v;
+    let gg = &bf.g;
+    let (mut sx, mut sy, mut sz) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+    for c in 0..(m4 / 4).min(CHUNK / 4) {
+        for l in 0..4 {
+            let i = 4 * c + l;
+            sx[l] += vx[i] * gg[i];
+            sy[l] += vy[i] * gg[i];
+            sz[l] += vz[i] * gg[i];
+        }
+    }
+    Vec3::new(
+        (sx[0] + sx[1]) + (sx[2] + sx[3]),
+        (sy[0] + sy[1]) + (sy[2] + sy[3]),
+        (sz[0] + sz[1]) + (sz[2] + sz[3]),
+    )
 }
 
 /// Normal-wash of every segment of one prepared surface, added to the rings sharing it
 /// (`row` is this surface's slice of the influence row). Ring (i, j) collects
 /// S(i, j) − S(i+1, j) + C(i, j+1) − C(i, j), the last row W(j+1) − W(j) instead of the aft
-/// segment. Loops run over contiguous node lines (node(i, k) = k (nc + 1) + i) without
-/// per-segment dispatch.
-fn scatter_wash(l: &Layout, sc: &[NodeR], n: Vec3, core: f64, row: &mut [f64]) {
+/// segment. Loops run over contiguous node lines (node(i, k) = k (nc + 1) + i) in chunks
+/// through a stack buffer, without per-segment dispatch.
+#[inline(always)]
+fn scatter_wash(l: &Layout, pl: &Planes, n: Vec3, core: f64, row: &mut [f64]) {
     let (nc, ns) = (l.nc, l.n_strips);
-    let line = |k: usize| &sc[k * (nc + 1)..(k + 1) * (nc + 1)];
+    let mut w = [0.0; CHUNK + 1];
+    let mut bf = Buffers::new();
     for k in 0..=ns {
-        let a = line(k);
+        let a = k * (nc + 1);
         // Chordwise C(i, k): + to ring (i, k − 1), − to ring (i, k).
-        for i in 0..nc {
-            let (p, q) = (a[i], a[i + 1]);
-            let w = segment_pre(p.r, p.inv, q.r, q.inv, core).dot(n);
+        let mut s = 0;
+        while s < nc {
+            let e = (s + CHUNK).min(nc);
+            wash_line(pl, a + s, a + s + 1, n, core, &mut bf, &mut w[..e - s]);
             if k > 0 {
-                row[(k - 1) * nc + i] += w;
+                for (r, wi) in row[(k - 1) * nc + s..(k - 1) * nc + e].iter_mut().zip(&w) {
+                    *r += *wi;
+                }
             }
             if k < ns {
-                row[k * nc + i] -= w;
+                for (r, wi) in row[k * nc + s..k * nc + e].iter_mut().zip(&w) {
+                    *r -= *wi;
+                }
             }
+            s = e;
         }
         // Wake W(k): like a chordwise segment on the last ring row.
-        let t = a[nc];
-        let w = semi_infinite_pre(t.r, t.inv, WAKE_DIR, core).dot(n);
+        let (t, ti) = pl.node(a + nc);
+        let ww = semi_infinite_pre(t, ti, WAKE_DIR, core).dot(n);
         if k > 0 {
-            row[(k - 1) * nc + nc - 1] += w;
+            row[(k - 1) * nc + nc - 1] += ww;
         }
         if k < ns {
-            row[k * nc + nc - 1] -= w;
-            // Spanwise S(i, k): + to ring (i, k), − to ring (i − 1, k).
-            let b = line(k + 1);
+            row[k * nc + nc - 1] -= ww;
+            // Spanwise S(i, k): ring (i, k) gets S(i, k) − S(i + 1, k) (S(nc, k) = 0).
+            let b = (k + 1) * (nc + 1);
             let r = &mut row[k * nc..(k + 1) * nc];
-            for i in 0..nc {
-                let (p, q) = (a[i], b[i]);
-                let w = segment_pre(p.r, p.inv, q.r, q.inv, core).dot(n);
-                r[i] += w;
-                if i > 0 {
-                    r[i - 1] -= w;
+            let mut s = 0;
+            while s < nc {
+                let e = (s + CHUNK).min(nc);
+                let e1 = (e + 1).min(nc);
+                wash_line(pl, a + s, b + s, n, core, &mut bf, &mut w[..e1 - s]);
+                if e1 == e {
+                    w[e - s] = 0.0;
                 }
+                for (i, ri) in r[s..e].iter_mut().enumerate() {
+                    *ri += w[i] - w[i + 1];
+                }
+                s = e;
             }
         }
     }
@@ -110,29 +234,43 @@ fn scatter_wash(l: &Layout, sc: &[NodeR], n: Vec3, core: f64, row: &mut [f64]) {
 
 /// Velocity of one prepared surface with ring strengths `g` (the bookkeeping of
 /// [`scatter_wash`] transposed: each segment's net circulation times its velocity).
-fn gather_velocity(l: &Layout, sc: &[NodeR], g: &[f64], core: f64) -> Vec3 {
+#[inline(always)]
+fn gather_velocity(l: &Layout, pl: &Planes, g: &[f64], core: f64) -> Vec3 {
     let (nc, ns) = (l.nc, l.n_strips);
-    let line = |k: usize| &sc[k * (nc + 1)..(k + 1) * (nc + 1)];
-    let ring = |i: usize, j: usize| g[j * nc + i];
+    let strip = |j: usize| &g[j * nc..(j + 1) * nc];
     let mut v = Vec3::ZERO;
+    let mut bf = Buffers::new();
     for k in 0..=ns {
-        let a = line(k);
-        for i in 0..nc {
-            let left = if k > 0 { ring(i, k - 1) } else { 0.0 };
-            let right = if k < ns { ring(i, k) } else { 0.0 };
-            let (p, q) = (a[i], a[i + 1]);
-            v += segment_pre(p.r, p.inv, q.r, q.inv, core) * (left - right);
+        let a = k * (nc + 1);
+        // Chordwise C(i, k): circulation g(i, k − 1) − g(i, k).
+        let mut s = 0;
+        while s < nc {
+            let e = (s + CHUNK).min(nc);
+            for (i, o) in bf.g[..e - s].iter_mut().enumerate() {
+                let left = if k > 0 { strip(k - 1)[s + i] } else { 0.0 };
+                let right = if k < ns { strip(k)[s + i] } else { 0.0 };
+                *o = left - right;
+            }
+            v += velocity_line(pl, a + s, a + s + 1, e - s, core, &mut bf);
+            s = e;
         }
-        let left = if k > 0 { ring(nc - 1, k - 1) } else { 0.0 };
-        let right = if k < ns { ring(nc - 1, k) } else { 0.0 };
-        let t = a[nc];
-        v += semi_infinite_pre(t.r, t.inv, WAKE_DIR, core) * (left - right);
+        let left = if k > 0 { strip(k - 1)[nc - 1] } else { 0.0 };
+        let right = if k < ns { strip(k)[nc - 1] } else { 0.0 };
+        let (t, ti) = pl.node(a + nc);
+        v += semi_infinite_pre(t, ti, WAKE_DIR, core) * (left - right);
         if k < ns {
-            let b = line(k + 1);
-            for i in 0..nc {
-                let gi = ring(i, k) - if i > 0 { ring(i - 1, k) } else { 0.0 };
-                let (p, q) = (a[i], b[i]);
-                v += segment_pre(p.r, p.inv, q.r, q.inv, core) * gi;
+            // Spanwise S(i, k): circulation g(i, k) − g(i − 1, k).
+            let b = (k + 1) * (nc + 1);
+            let gk = strip(k);
+            let mut s = 0;
+            while s < nc {
+                let e = (s + CHUNK).min(nc);
+                for (i, o) in bf.g[..e - s].iter_mut().enumerate() {
+                    let j = s + i;
+                    *o = gk[j] - if j > 0 { gk[j - 1] } else { 0.0 };
+                }
+                v += velocity_line(pl, a + s, b + s, e - s, core, &mut bf);
+                s = e;
             }
         }
     }
@@ -174,12 +312,13 @@ pub fn unknowns(surfaces: &[SurfaceLattice]) -> Result<usize, AeroError> {
 
 /// One row of the influence matrix: `row[k]` = normal velocity at `p` along `n` induced by
 /// unit ring k (real lattice plus, in ground effect, its image). `row` is overwritten.
+#[inline(always)]
 pub fn influence_row(
     surfaces: &[SurfaceLattice],
     p: Vec3,
     n: Vec3,
     field: &Field,
-    scratch: &mut [NodeR],
+    scratch: &mut [f64],
     row: &mut [f64],
 ) -> Result<(), AeroError> {
     let total = unknowns(surfaces)?;
@@ -195,11 +334,11 @@ pub fn influence_row(
             (p.mirror_z(), n.mirror_z())
         };
         for s in surfaces {
-            prepare(s, pp, scratch)?;
+            let pl = prepare(s, pp, scratch)?;
             let l = s.layout;
             scatter_wash(
                 &l,
-                scratch,
+                &pl,
                 nn,
                 field.core,
                 &mut row[s.offset..s.offset + l.rings()],
@@ -211,12 +350,13 @@ pub fn influence_row(
 
 /// Velocity at `p` induced by all surfaces with ring strengths `gamma` (global vector), plus
 /// their images in ground effect (freestream not included).
+#[inline(always)]
 pub fn induced_velocity(
     surfaces: &[SurfaceLattice],
     gamma: &[f64],
     p: Vec3,
     field: &Field,
-    scratch: &mut [NodeR],
+    scratch: &mut [f64],
 ) -> Result<Vec3, AeroError> {
     let total = unknowns(surfaces)?;
     if gamma.len() < total {
@@ -228,10 +368,10 @@ pub fn induced_velocity(
         let pp = if img == 0 { p } else { p.mirror_z() };
         let mut vi = Vec3::ZERO;
         for s in surfaces {
-            prepare(s, pp, scratch)?;
+            let pl = prepare(s, pp, scratch)?;
             let l = s.layout;
             let g = &gamma[s.offset..s.offset + l.rings()];
-            vi += gather_velocity(&l, scratch, g, field.core);
+            vi += gather_velocity(&l, &pl, g, field.core);
         }
         v += if img == 0 { vi } else { vi.mirror_z() };
     }

@@ -15,9 +15,7 @@
 
 use super::AeroError;
 use super::kernel::line_vortex_2d;
-use super::lattice::{
-    BoundSegment, Field, NodeR, SurfaceLattice, bound_segments, induced_velocity,
-};
+use super::lattice::{BoundSegment, Field, SurfaceLattice, bound_segments, induced_velocity};
 use super::lattice::{unknowns, wake_legs};
 use super::vec3::Vec3;
 
@@ -63,7 +61,7 @@ pub fn near_field(
     field: &Field,
     which: ForceSegments,
     reference: Vec3,
-    scratch: &mut [NodeR],
+    scratch: &mut [f64],
 ) -> Result<Forces, AeroError> {
     let total = unknowns(surfaces)?;
     if gamma.len() < total {

@@ -25,7 +25,7 @@ pub mod thesis;
 pub mod vec3;
 
 use geometry::{Attitude, GridSpec, Panel, SurfaceSpec};
-use lattice::{Field, NodeR, SurfaceLattice};
+use lattice::{Field, SurfaceLattice};
 use loads::ForceSegments;
 use vec3::Vec3;
 
@@ -115,7 +115,7 @@ pub struct SmallCase {
 }
 
 /// Caller buffers for [`solve_small`]: nodes ≥ layout.nodes(), panels and gamma and piv ≥ n,
-/// matrix ≥ n², scratch ≥ layout.nodes().
+/// matrix ≥ n², scratch ≥ [`lattice::SCRATCH_PER_NODE`] × layout.nodes().
 pub struct SmallBuffers<'a> {
     /// Lattice nodes.
     pub nodes: &'a mut [Vec3],
@@ -128,7 +128,7 @@ pub struct SmallBuffers<'a> {
     /// Ring strengths (output).
     pub gamma: &'a mut [f64],
     /// Per-node scratch.
-    pub scratch: &'a mut [NodeR],
+    pub scratch: &'a mut [f64],
 }
 
 /// Solve one case entirely over caller buffers (dense O(n³) LU: for small lattices).
@@ -194,7 +194,7 @@ mod tests {
         let mut matrix = vec![0.0; n * n];
         let mut piv = vec![0; n];
         let mut gamma = vec![0.0; n];
-        let mut scratch = vec![NodeR::default(); lay.nodes()];
+        let mut scratch = vec![0.0; lattice::SCRATCH_PER_NODE * lay.nodes()];
         let case = SmallCase {
             spec,
             grid,

@@ -25,19 +25,19 @@ impl Vec3 {
     };
 
     /// Build from components.
-    #[inline]
+    #[inline(always)]
     pub const fn new(x: f64, y: f64, z: f64) -> Vec3 {
         Vec3 { x, y, z }
     }
 
     /// Dot product.
-    #[inline]
+    #[inline(always)]
     pub fn dot(self, o: Vec3) -> f64 {
         self.x * o.x + self.y * o.y + self.z * o.z
     }
 
     /// Cross product `self × o`.
-    #[inline]
+    #[inline(always)]
     pub fn cross(self, o: Vec3) -> Vec3 {
         Vec3::new(
             self.y * o.z - self.z * o.y,
@@ -47,19 +47,19 @@ impl Vec3 {
     }
 
     /// Squared length.
-    #[inline]
+    #[inline(always)]
     pub fn norm2(self) -> f64 {
         self.dot(self)
     }
 
     /// Length.
-    #[inline]
+    #[inline(always)]
     pub fn norm(self) -> f64 {
         libm::sqrt(self.norm2())
     }
 
     /// Unit vector; the zero vector stays zero (no NaN).
-    #[inline]
+    #[inline(always)]
     pub fn unit(self) -> Vec3 {
         let n = self.norm();
         if n > 0.0 {
@@ -70,13 +70,13 @@ impl Vec3 {
     }
 
     /// Mirror image about the plane z = 0.
-    #[inline]
+    #[inline(always)]
     pub fn mirror_z(self) -> Vec3 {
         Vec3::new(self.x, self.y, -self.z)
     }
 
     /// Linear interpolation `self + t (o − self)`.
-    #[inline]
+    #[inline(always)]
     pub fn lerp(self, o: Vec3, t: f64) -> Vec3 {
         self + (o - self) * t
     }
@@ -84,7 +84,7 @@ impl Vec3 {
 
 impl Add for Vec3 {
     type Output = Vec3;
-    #[inline]
+    #[inline(always)]
     fn add(self, o: Vec3) -> Vec3 {
         Vec3::new(self.x + o.x, self.y + o.y, self.z + o.z)
     }
@@ -92,7 +92,7 @@ impl Add for Vec3 {
 
 impl Sub for Vec3 {
     type Output = Vec3;
-    #[inline]
+    #[inline(always)]
     fn sub(self, o: Vec3) -> Vec3 {
         Vec3::new(self.x - o.x, self.y - o.y, self.z - o.z)
     }
@@ -100,7 +100,7 @@ impl Sub for Vec3 {
 
 impl Mul<f64> for Vec3 {
     type Output = Vec3;
-    #[inline]
+    #[inline(always)]
     fn mul(self, s: f64) -> Vec3 {
         Vec3::new(self.x * s, self.y * s, self.z * s)
     }
@@ -108,21 +108,21 @@ impl Mul<f64> for Vec3 {
 
 impl Neg for Vec3 {
     type Output = Vec3;
-    #[inline]
+    #[inline(always)]
     fn neg(self) -> Vec3 {
         Vec3::new(-self.x, -self.y, -self.z)
     }
 }
 
 impl AddAssign for Vec3 {
-    #[inline]
+    #[inline(always)]
     fn add_assign(&mut self, o: Vec3) {
         *self = *self + o;
     }
 }
 
 impl SubAssign for Vec3 {
-    #[inline]
+    #[inline(always)]
     fn sub_assign(&mut self, o: Vec3) {
         *self = *self - o;
     }
