@@ -63,6 +63,9 @@ pub struct Aircraft {
     /// Solve only the port half when the lattice is mirror-symmetric (symmetric flight; see
     /// [`crate::symmetry`]). `false` solves every ring (the tests compare the two).
     pub symmetric: bool,
+    /// Thickness in ground effect: the ground image of the thin-wing source sheet
+    /// ([`firmware_core::aero::thickness`]); out of ground effect it changes nothing.
+    pub thickness: bool,
 }
 
 impl Aircraft {
@@ -127,6 +130,7 @@ impl Aircraft {
         let t0 = std::time::Instant::now();
         let lat = Lattice::build(&self.parts(), &self.attitude(alpha, h_over_c))?;
         let mut s = Solver::new(lat, self.field(h_over_c.is_some()), self.lu, self.symmetric)?;
+        s.thickness = self.thickness;
         s.timings.assembly += t0.elapsed() - s.timings.assembly - s.timings.factorisation;
         Ok(s)
     }
@@ -153,6 +157,7 @@ impl Aircraft {
                 self.force_segments,
                 reference,
                 solver.symmetry.as_ref(),
+                solver.sources(),
             )?;
             let t = loads::trefftz(&views, g, &solver.field)?;
             out.push(firmware_core::aero::coefficients(

@@ -253,6 +253,7 @@ impl Planform {
             lu: crate::LuBackend::Auto,
             oge_frozen_wake: true,
             symmetric: true,
+            thickness: true,
         })
     }
 }
@@ -317,6 +318,7 @@ impl WingSection {
             lu: crate::LuBackend::Auto,
             oge_frozen_wake: true,
             symmetric: true,
+            thickness: true,
         })
     }
 }

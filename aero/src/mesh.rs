@@ -2,6 +2,7 @@
 
 use firmware_core::aero::geometry::{self, Attitude, GridSpec, Layout, Panel, SurfaceSpec};
 use firmware_core::aero::lattice::SurfaceLattice;
+use firmware_core::aero::thickness::{self, Source};
 use firmware_core::aero::vec3::Vec3;
 
 use crate::Error;
@@ -28,6 +29,8 @@ pub struct Lattice {
     pub unknowns: usize,
     /// The attitude it was built at.
     pub attitude: Attitude,
+    /// Thickness sources of every surface ([`firmware_core::aero::thickness`]).
+    pub sources: Vec<Source>,
 }
 
 impl Lattice {
@@ -35,7 +38,11 @@ impl Lattice {
     pub fn build(parts: &[(SurfaceSpec, GridSpec)], att: &Attitude) -> Result<Lattice, Error> {
         let mut surfaces = Vec::with_capacity(parts.len());
         let mut offset = 0;
+        let mut sources = Vec::new();
         for (spec, grid) in parts {
+            let mut src = vec![Source::default(); thickness::count(spec, grid)?];
+            thickness::sources(spec, grid, att, &mut src)?;
+            sources.extend(src);
             let lay = geometry::layout(spec, grid)?;
             let mut nodes = vec![Vec3::ZERO; lay.nodes()];
             let mut panels = vec![Panel::default(); lay.rings()];
@@ -52,6 +59,7 @@ impl Lattice {
             surfaces,
             unknowns: offset,
             attitude: *att,
+            sources,
         })
     }
 

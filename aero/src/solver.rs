@@ -10,6 +10,7 @@ use firmware_core::aero::AeroError;
 use firmware_core::aero::geometry::Panel;
 use firmware_core::aero::lattice::{self, Field, SCRATCH_PER_NODE, SurfaceLattice};
 use firmware_core::aero::loads::{self, ForceSegments, Forces};
+use firmware_core::aero::thickness::{self, Source};
 use firmware_core::aero::vec3::Vec3;
 use rayon::prelude::*;
 
@@ -98,6 +99,8 @@ pub struct Solver {
     lu: Factors,
     /// Mirror symmetry used (None: the full lattice was solved).
     pub symmetry: Option<Symmetry>,
+    /// Include the ground image of the thickness sources (in ground effect only).
+    pub thickness: bool,
     /// Time spent building it.
     pub timings: Timings,
 }
@@ -141,6 +144,7 @@ impl Solver {
             field,
             lu,
             symmetry,
+            thickness: true,
             timings: Timings {
                 assembly: t1 - t0,
                 factorisation: t2 - t1,
@@ -158,14 +162,24 @@ impl Solver {
             None => all,
         };
         let n = panels.len();
+        let src = self.sources();
+        // Thickness images: the same for every right-hand side (the sources scale with V).
+        let ws: Vec<Vec3> = panels
+            .par_iter()
+            .map(|p| thickness::image_velocity(src, p.cp))
+            .collect();
         let rhs = |d: f64| -> Vec<f64> {
             let v = loads::freestream(d);
-            panels.iter().map(|p| -v.dot(p.normal)).collect()
+            panels
+                .iter()
+                .zip(&ws)
+                .map(|(p, w)| -(v + *w).dot(p.normal))
+                .collect()
         };
         let reduced: Vec<Vec<f64>> = match &self.lu {
             Factors::Faer(lu) => {
                 let mut m = faer::Mat::<f64>::from_fn(n, deltas.len(), |i, j| {
-                    -loads::freestream(deltas[j]).dot(panels[i].normal)
+                    -(loads::freestream(deltas[j]) + ws[i]).dot(panels[i].normal)
                 });
                 lu.solve_transpose_in_place(m.as_mut());
                 (0..deltas.len())
@@ -189,7 +203,20 @@ impl Solver {
     }
 }
 
-/// Near-field loads in parallel (same per-segment formula as the core's `near_field`). With
+impl Solver {
+    /// The thickness sources whose ground images act on this lattice (empty out of ground
+    /// effect or with `thickness` off).
+    pub fn sources(&self) -> &[Source] {
+        if self.thickness && self.field.ground {
+            &self.lattice.sources
+        } else {
+            &[]
+        }
+    }
+}
+
+/// Near-field loads in parallel (same per-segment formula as the core's `near_field`), the
+/// local velocity including the ground images of `sources` (thickness). With
 /// `sym`, only the port half's force points are evaluated and weighted
 /// ([`Symmetry::weight`]); the side force and the rolling and yawing moments are then zero
 /// (the reference point must lie on the plane y = 0).
@@ -201,6 +228,7 @@ pub fn near_field(
     which: ForceSegments,
     reference: Vec3,
     sym: Option<&Symmetry>,
+    sources: &[Source],
 ) -> Result<Forces, Error> {
     let views = lat.views();
     let tol = 1e-9
@@ -231,7 +259,8 @@ pub fn near_field(
             |scratch, chunk| {
                 let mut acc = Forces::default();
                 for (b, w) in chunk {
-                    let v = induced_velocity_simd(arch, &views, gamma, b.mid, field, scratch)?;
+                    let v = induced_velocity_simd(arch, &views, gamma, b.mid, field, scratch)?
+                        + thickness::image_velocity(sources, b.mid);
                     let mut one = Forces::default();
                     loads::add_segment(&mut one, b, vinf + v, reference);
                     acc.force += one.force * *w;

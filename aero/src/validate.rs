@@ -11,6 +11,19 @@
 //! Error measure: relative RMS, sqrt(mean(((model − experiment)/experiment)²)), per case and
 //! over all points of a coefficient; the same measure of the thesis's VLM column beside it.
 //!
+//! Where the model misses and why (`wigbench aero validate --json`, grid 8x16, image method
+//! with thickness images; mean signed error of C_L per α over the 15 Jung cases of each kind):
+//! without endplates +7 % at 0°, −1 % at 2°, −5 % at 4°, −9 % at 6°, −14 % at 8°; with
+//! endplates −5 %, −7 %, −12 %, −15 %, −21 %. The measured lift grows with α much faster than
+//! attached-flow potential theory allows (e.g. AR 2, h/c 0.3: 3.8 per rad measured between 0°
+//! and 8° against 2.5 per rad, the converged flat-plate value out of ground effect, and the
+//! lattice's 2.5 in ground effect), which is the signature of the non-linear side-edge vortex
+//! lift of low-aspect-ratio wings (Lamar, NASA TR R-428, 1974) and of the endplates sealing
+//! better than a thin vertical lattice whose lower edge leaks without separation; neither is in
+//! an inviscid attached-flow lattice. C_D is within ±11 % per α on average; its largest misses
+//! are AR 2, h/c 0.1 (26.7 % RMS), where the measured C_D at α = 0 (0.021) is below the
+//! skin-friction estimate plus the lattice's induced drag.
+//!
 //! ASSUMPTION (not in the shipped references): the tests' Reynolds numbers. Both are taken as
 //! 2.5 × 10⁵ on the chord (a 0.15–0.3 m chord at 15–25 m/s); profile drag is the only thing that
 //! depends on it (C_D0 changes by ∓6 % for Re × 2 or ÷ 2).

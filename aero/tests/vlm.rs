@@ -193,6 +193,40 @@ fn half_lattice_by_symmetry_equals_the_full_solve() {
 }
 
 #[test]
+fn thickness_gives_venturi_suction_near_the_ground_and_nothing_far_away() {
+    // A symmetric NACA 0012 wing parallel to the ground (α = 0): the thin lattice alone has no
+    // lift at any height; the ground image of the thickness sources sucks the wing down (the
+    // negative lift of thick symmetric sections at small clearance and incidence measured by
+    // Ahmed & Sharma, Exp. Thermal Fluid Sci. 29 (2005), firmware_core::aero::thickness).
+    let mut ac = Planform {
+        aspect_ratio: 2.0,
+        chord: 1.0,
+        taper: 1.0,
+        naca: "0012".into(),
+        endplate_he_over_c: 0.0,
+        grid: (8, 16),
+        spacing: Spacing::Cosine,
+        reynolds: 1e6,
+        force_segments: ForceSegments::All,
+    }
+    .aircraft()
+    .unwrap();
+    ac.thickness = false;
+    let thin = one(&ac, 0.0, Some(0.1));
+    assert!(thin.cl.abs() < 1e-12, "{thin:?}");
+    ac.thickness = true;
+    let near = one(&ac, 0.0, Some(0.1));
+    let far = one(&ac, 0.0, Some(0.5));
+    let oge = one(&ac, 0.0, None);
+    assert!(near.cl < -0.01, "{near:?}");
+    assert!(
+        far.cl < 0.0 && far.cl > 0.2 * near.cl,
+        "{far:?} vs {near:?}"
+    );
+    assert!(oge.cl.abs() < 1e-12, "{oge:?}");
+}
+
+#[test]
 fn height_derivative_is_negative_near_the_ground() {
     let ac = plate(1.25, (6, 12));
     let d = ac.derivatives(4.0, Some(0.1)).unwrap();
@@ -233,9 +267,10 @@ fn thesis_method_applies_its_sigma_factors() {
 #[test]
 fn validation_against_jung_and_utm() {
     // Issue-5 targets: C_L relative RMS < 8 % and C_D < 15 % over the 60 Jung et al. points of
-    // each coefficient. NOT MET: achieved 13.3 % (C_L) and 16.0 % (C_D) at 8x16 (the thesis's
-    // VLM, same measure: 13.8 % and 24.4 %; 16.4 %/33.0 % without and 10.6 %/10.2 % with
-    // endplates, as it reports). The asserts pin what is achieved.
+    // each coefficient. Achieved at 8x16: C_L 12.5 % (NOT MET), C_D 14.9 % (met at this grid;
+    // 15.1-15.2 % at 12x24 and 16x32); thin lattice without thickness images: 13.3 % / 16.0 %.
+    // The thesis's VLM, same measure: 13.8 % and 24.4 % (16.4 %/33.0 % without and 10.6 %/10.2 %
+    // with endplates, as it reports). The asserts pin what is achieved.
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../testdata/thesis");
     let pts = aero::validate::run(&dir, (8, 16), ForceSegments::All, Method::Image).unwrap();
     let s = aero::validate::summary(&pts);
@@ -243,8 +278,8 @@ fn validation_against_jung_and_utm() {
     let cl = get("jung2008 CL all");
     let cd = get("jung2008 CD all");
     assert_eq!((cl.1, cd.1), (60, 60));
-    assert!(cl.2 < 0.14, "{cl:?}");
-    assert!(cd.2 < 0.17, "{cd:?}");
+    assert!(cl.2 < 0.13, "{cl:?}");
+    assert!(cd.2 < 0.15, "{cd:?}");
     // The thesis VLM column reproduces the thesis's own error figures (16 %/33 % without
     // endplates, 11 %/10 % with).
     let t = |l: &str| get(l).3;

@@ -209,7 +209,7 @@ impl Attitude {
 }
 
 /// Rotate nose-up by `a` about +y (x aft, z up: a forward point rises).
-fn rotate_pitch(d: Vec3, a: f64) -> Vec3 {
+pub(crate) fn rotate_pitch(d: Vec3, a: f64) -> Vec3 {
     let (s, c) = (libm::sin(a), libm::cos(a));
     Vec3::new(d.x * c + d.z * s, d.y, -d.x * s + d.z * c)
 }
@@ -281,16 +281,16 @@ pub fn layout(spec: &SurfaceSpec, grid: &GridSpec) -> Result<Layout, AeroError> 
 
 /// A spanwise station: leading edge, chord and the direction the mean line is offset along.
 #[derive(Debug, Clone, Copy)]
-struct Station {
-    le: Vec3,
-    chord: f64,
+pub(crate) struct Station {
+    pub(crate) le: Vec3,
+    pub(crate) chord: f64,
     up: Vec3,
 }
 
-struct Builder<'a> {
-    spec: &'a SurfaceSpec,
-    grid: &'a GridSpec,
-    lay: Layout,
+pub(crate) struct Builder<'a> {
+    pub(crate) spec: &'a SurfaceSpec,
+    pub(crate) grid: &'a GridSpec,
+    pub(crate) lay: Layout,
 }
 
 impl Builder<'_> {
@@ -367,7 +367,7 @@ impl Builder<'_> {
         }
     }
 
-    fn station(&self, k: usize) -> Station {
+    pub(crate) fn station(&self, k: usize) -> Station {
         let ne = self.lay.endplate;
         let ns = self.grid.spanwise;
         let h = self.spec.endplate_height;
@@ -404,7 +404,7 @@ impl Builder<'_> {
         ((sm - s0) / (s1 - s0)).clamp(0.0, 1.0)
     }
 
-    fn xc(&self, i: usize) -> f64 {
+    pub(crate) fn xc(&self, i: usize) -> f64 {
         let t = i as f64 / self.grid.chordwise as f64;
         match self.grid.chord_spacing {
             Spacing::Uniform => t,
@@ -413,7 +413,7 @@ impl Builder<'_> {
     }
 
     /// Chord fraction of node line i (quarter chord of panel i; the trailing edge for i = nc).
-    fn node_xi(&self, i: usize) -> f64 {
+    pub(crate) fn node_xi(&self, i: usize) -> f64 {
         if i >= self.grid.chordwise {
             1.0
         } else {
@@ -422,7 +422,7 @@ impl Builder<'_> {
         }
     }
 
-    fn point(&self, st: &Station, xi: f64) -> Vec3 {
+    pub(crate) fn point(&self, st: &Station, xi: f64) -> Vec3 {
         st.le
             + Vec3::new(xi * st.chord, 0.0, 0.0)
             + st.up * (st.chord * self.spec.section.camber(xi))

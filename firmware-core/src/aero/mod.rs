@@ -22,6 +22,7 @@ pub mod loads;
 pub mod naca;
 pub mod solve;
 pub mod thesis;
+pub mod thickness;
 pub mod vec3;
 
 use geometry::{Attitude, GridSpec, Panel, SurfaceSpec};

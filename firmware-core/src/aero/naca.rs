@@ -3,8 +3,10 @@
 //! Source: Abbott & von Doenhoff, *Theory of Wing Sections* (1959), §6.4: for maximum camber
 //! m (fraction of chord) at p (fraction of chord from the leading edge),
 //! z/c = m/p² (2p x − x²) for x < p and z/c = m/(1−p)² ((1 − 2p) + 2p x − x²) for x ≥ p,
-//! with x = x/c. The last two digits are the thickness in per cent of chord (used only by the
-//! profile-drag form factor; the lattice is the thin mean surface). Dimensionless throughout.
+//! with x = x/c. The last two digits are the thickness in per cent of chord; the half-thickness
+//! is y_t/c = 5 t (0.2969 √x − 0.1260 x − 0.3516 x² + 0.2843 x³ − 0.1015 x⁴) (same source,
+//! eq. 6.2), used by the thickness sources of [`super::thickness`] and the profile-drag form
+//! factor; the lattice itself is the thin mean surface. Dimensionless throughout.
 
 use super::AeroError;
 
@@ -47,6 +49,14 @@ impl Naca4 {
             let q = 1.0 - self.p;
             self.m / (q * q) * ((1.0 - 2.0 * self.p) + 2.0 * self.p * x - x * x)
         }
+    }
+
+    /// Half-thickness y_t/c at chord fraction x (clamped to [0, 1]).
+    pub fn half_thickness(&self, x: f64) -> f64 {
+        let x = x.clamp(0.0, 1.0);
+        5.0 * self.t
+            * (0.2969 * libm::sqrt(x) - 0.1260 * x - 0.3516 * x * x + 0.2843 * x * x * x
+                - 0.1015 * x * x * x * x)
     }
 
     /// Mean-line slope dz/dx at chord fraction x (clamped to [0, 1]).
