@@ -150,14 +150,11 @@ impl Aircraft {
         let mut out = Vec::with_capacity(deltas.len());
         for (g, &d) in gammas.iter().zip(deltas) {
             let f = near_field(
-                &solver.lattice,
+                solver,
                 g,
                 loads::freestream(d),
-                &solver.field,
                 self.force_segments,
                 reference,
-                solver.symmetry.as_ref(),
-                solver.sources(),
             )?;
             let t = loads::trefftz(&views, g, &solver.field)?;
             out.push(firmware_core::aero::coefficients(

@@ -215,21 +215,20 @@ impl Solver {
     }
 }
 
-/// Near-field loads in parallel (same per-segment formula as the core's `near_field`), the
-/// local velocity including the ground images of `sources` (thickness). With
-/// `sym`, only the port half's force points are evaluated and weighted
+/// Near-field loads of a solved lattice in parallel (same per-segment formula as the core's
+/// `near_field`), the local velocity including the ground images of the thickness sources
+/// ([`Solver::sources`]). With mirror symmetry, only the port half's force points are evaluated and weighted
 /// ([`Symmetry::weight`]); the side force and the rolling and yawing moments are then zero
 /// (the reference point must lie on the plane y = 0).
 pub fn near_field(
-    lat: &Lattice,
+    solver: &Solver,
     gamma: &[f64],
     vinf: Vec3,
-    field: &Field,
     which: ForceSegments,
     reference: Vec3,
-    sym: Option<&Symmetry>,
-    sources: &[Source],
 ) -> Result<Forces, Error> {
+    let (lat, field, sources) = (&solver.lattice, &solver.field, solver.sources());
+    let sym = solver.symmetry.as_ref();
     let views = lat.views();
     let tol = 1e-9
         * lat
