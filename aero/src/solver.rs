@@ -164,9 +164,10 @@ impl Solver {
         let n = panels.len();
         let src = self.sources();
         // Thickness images: the same for every right-hand side (the sources scale with V).
+        let arch = pulp::Arch::new();
         let ws: Vec<Vec3> = panels
             .par_iter()
-            .map(|p| thickness::image_velocity(src, p.cp))
+            .map(|p| image_velocity_simd(arch, src, p.cp))
             .collect();
         let rhs = |d: f64| -> Vec<f64> {
             let v = loads::freestream(d);
@@ -259,7 +260,7 @@ pub fn near_field(
                 let mut acc = Forces::default();
                 for (b, w) in chunk {
                     let v = induced_velocity_simd(arch, &views, gamma, b.mid, field, scratch)?
-                        + thickness::image_velocity(sources, b.mid);
+                        + image_velocity_simd(arch, sources, b.mid);
                     let mut one = Forces::default();
                     loads::add_segment(&mut one, b, vinf + v, reference);
                     acc.force += one.force * *w;
@@ -324,6 +325,28 @@ impl pulp::WithSimd for VelocityOp<'_, '_> {
     fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
         lattice::induced_velocity(self.views, self.gamma, self.p, self.field, self.scratch)
     }
+}
+
+/// Velocity of the thickness-source images at one point as a pulp operation.
+struct ImageOp<'a> {
+    sources: &'a [Source],
+    p: Vec3,
+}
+
+impl pulp::WithSimd for ImageOp<'_> {
+    type Output = Vec3;
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        thickness::image_velocity(self.sources, self.p)
+    }
+}
+
+/// [`thickness::image_velocity`] through the run-time detected instruction set.
+pub fn image_velocity_simd(arch: pulp::Arch, sources: &[Source], p: Vec3) -> Vec3 {
+    if sources.is_empty() {
+        return Vec3::ZERO;
+    }
+    arch.dispatch(ImageOp { sources, p })
 }
 
 /// [`lattice::influence_row`] through the run-time detected instruction set.

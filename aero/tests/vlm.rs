@@ -267,8 +267,8 @@ fn thesis_method_applies_its_sigma_factors() {
 #[test]
 fn validation_against_jung_and_utm() {
     // Issue-5 targets: C_L relative RMS < 8 % and C_D < 15 % over the 60 Jung et al. points of
-    // each coefficient. Achieved at 8x16: C_L 12.5 % (NOT MET), C_D 14.9 % (met at this grid;
-    // 15.1-15.2 % at 12x24 and 16x32); thin lattice without thickness images: 13.3 % / 16.0 %.
+    // each coefficient. Achieved at 8x16: C_L 12.5 % (NOT MET), C_D 14.1 % (met; 14.9 % at
+    // 16x32); the thin lattice without thickness images: 13.3 % / 16.0 %.
     // The thesis's VLM, same measure: 13.8 % and 24.4 % (16.4 %/33.0 % without and 10.6 %/10.2 %
     // with endplates, as it reports). The asserts pin what is achieved.
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../testdata/thesis");
