@@ -14,6 +14,7 @@
 
 pub mod case;
 pub mod config;
+pub mod span;
 pub mod validate;
 
 mod mesh;
