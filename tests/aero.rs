@@ -1,7 +1,9 @@
 //! End-to-end tests of `wigbench aero` (run the real binary on shipped data).
 //!
 //! Reference values: docs/reference/equations.md §3 (converged flat plate AR 1.25, α 4°:
-//! C_L 0.1228, C_Di 0.00384) and testdata/thesis/vlm_validation_rectangular_wing.csv.
+//! C_L 0.1228, C_Di 0.00384) and testdata/thesis/vlm_validation_rectangular_wing.csv. Span
+//! loading: the strips' Kutta–Joukowski lift Σ ρ V Γ Δy must be the Trefftz-plane lift the same
+//! run prints (`cl_trefftz`), aero/src/span.rs.
 
 use std::process::Command;
 
@@ -145,10 +147,230 @@ fn bad_input_is_a_clear_error() {
             vec!["aero", "--vehicle", "no/such/file.toml"],
             "no/such/file.toml",
         ),
+        (
+            vec![
+                "aero",
+                "--aspect-ratio",
+                "1",
+                "--grid",
+                "2x4",
+                "--plot",
+                "cl.jpg",
+            ],
+            "cl.jpg: plot format must be .svg or .png",
+        ),
+        (
+            vec![
+                "aero",
+                "--aspect-ratio",
+                "1",
+                "--grid",
+                "2x4",
+                "--span-loading",
+                "no/such/dir/span.csv",
+            ],
+            "no/such/dir/span.csv",
+        ),
+        (
+            vec!["aero", "validate", "--grid", "2x4", "--plot", "v.txt"],
+            "v.txt: plot format must be .svg or .png",
+        ),
     ] {
         let out = wigbench(&args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(needle), "{args:?}: {err}");
     }
+}
+
+const SPAN_HEADER: &str = "alpha_deg,h_over_c,surface,strip,y_m,z_m,dy_m,chord_m,gamma_m2ps_per_mps,\
+cl_local,cl_c_over_cref,endplate";
+
+/// Span-loading CSV rows: (alpha_deg, h_over_c or None, fields by column name).
+fn span_rows(text: &str) -> Vec<std::collections::HashMap<String, String>> {
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    lines
+        .map(|l| {
+            header
+                .iter()
+                .zip(l.split(','))
+                .map(|(h, v)| (h.to_string(), v.to_string()))
+                .collect()
+        })
+        .collect()
+}
+
+fn num(r: &std::collections::HashMap<String, String>, k: &str) -> f64 {
+    r[k].parse().unwrap()
+}
+
+/// Σ 2 Γ Δy / S of the rows of one case.
+fn strip_cl(rows: &[&std::collections::HashMap<String, String>], area: f64) -> f64 {
+    rows.iter()
+        .map(|r| 2.0 * num(r, "gamma_m2ps_per_mps") * num(r, "dy_m"))
+        .sum::<f64>()
+        / area
+}
+
+fn json_rows(out: &std::process::Output) -> Vec<serde_json::Value> {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout.clone())
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
+#[test]
+fn span_loading_integrates_to_the_trefftz_lift_and_the_plot_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let (span, plot) = (dir.path().join("span.csv"), dir.path().join("cl.svg"));
+    // AR 2 flat plate, chord 1 m: span 2 m, S = 2 m².
+    let out = wigbench(&[
+        "aero",
+        "--aspect-ratio",
+        "2",
+        "--grid",
+        "4x8",
+        "--alpha",
+        "0:8:4",
+        "--h-over-c",
+        "0.1,inf",
+        "--json",
+        "--span-loading",
+        span.to_str().unwrap(),
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    let cases = json_rows(&out);
+    assert_eq!(cases.len(), 6);
+    let text = std::fs::read_to_string(&span).unwrap();
+    assert_eq!(text.lines().next().unwrap(), SPAN_HEADER);
+    let rows = span_rows(&text);
+    assert_eq!(rows.len(), 6 * 8);
+    for c in &cases {
+        let (a, h) = (c["alpha_deg"].as_f64().unwrap(), c["h_over_c"].as_f64());
+        let h_field = h.map_or(String::new(), |h| h.to_string());
+        let mine: Vec<_> = rows
+            .iter()
+            .filter(|r| num(r, "alpha_deg") == a && r["h_over_c"] == h_field)
+            .collect();
+        assert_eq!(mine.len(), 8, "{c}");
+        let cl_t = c["cl_trefftz"].as_f64().unwrap();
+        let cl = strip_cl(&mine, 2.0);
+        assert!(
+            (cl - cl_t).abs() <= 1e-12 * cl_t.abs().max(1.0),
+            "{cl} vs {c}"
+        );
+        for r in &mine {
+            assert_eq!(
+                (r["endplate"].as_str(), r["surface"].as_str()),
+                ("false", "wing")
+            );
+            // Rectangular: the local chord is 1 m, so c·c_l/c_ref = c_l = 2Γ/(V c).
+            assert_eq!(num(r, "chord_m"), 1.0);
+            let g = num(r, "gamma_m2ps_per_mps");
+            assert!((num(r, "cl_local") - 2.0 * g).abs() < 1e-15);
+        }
+    }
+    // Ground effect raises every strip's loading at α 4° (same strip order in both cases).
+    let at = |h: &str| -> Vec<f64> {
+        rows.iter()
+            .filter(|r| num(r, "alpha_deg") == 4.0 && r["h_over_c"] == h)
+            .map(|r| num(r, "cl_c_over_cref"))
+            .collect()
+    };
+    let (ge, oge) = (at("0.1"), at(""));
+    assert!(ge.iter().zip(&oge).all(|(g, o)| g > o), "{ge:?} {oge:?}");
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    assert!(svg.starts_with("<svg"));
+    for label in [
+        "h/c 0.1",
+        "out of ground effect (h/c inf)",
+        "lift coefficient vs alpha",
+        "lift-to-drag ratio vs alpha",
+        "C_L [-]",
+        "L/D [-]",
+    ] {
+        assert!(svg.contains(label), "{label}");
+    }
+}
+
+#[test]
+fn span_loading_of_the_vehicle_flags_the_endplates() {
+    let dir = tempfile::tempdir().unwrap();
+    let span = dir.path().join("span.csv");
+    let out = wigbench(&[
+        "aero",
+        "--vehicle",
+        "logs/thesis-model/vehicle.toml",
+        "--grid",
+        "4x12",
+        "--alpha",
+        "4",
+        "--h-over-c",
+        "0.1",
+        "--json",
+        "--span-loading",
+        span.to_str().unwrap(),
+    ]);
+    let cases = json_rows(&out);
+    let rows = span_rows(&std::fs::read_to_string(&span).unwrap());
+    // [wing] of logs/thesis-model/vehicle.toml: span 0.9 m, he/c 0.06 → 0.048 m endplates, 2
+    // strips each (aero::config::grid_for), 12 wing strips.
+    let wing: Vec<_> = rows.iter().filter(|r| r["surface"] == "wing").collect();
+    assert_eq!(wing.len(), 16);
+    let ends: Vec<_> = wing.iter().filter(|r| r["endplate"] == "true").collect();
+    assert_eq!(ends.len(), 4);
+    assert!(
+        ends.iter()
+            .all(|r| num(r, "dy_m") == 0.0 && num(r, "y_m").abs() == 0.45)
+    );
+    // S = 0.9 m × 0.8 m × (1 + 0.8)/2 = 0.648 m²; every strip (wing and tail, if the file has
+    // one) together carries the configuration's Trefftz lift.
+    let all: Vec<_> = rows.iter().collect();
+    let cl = strip_cl(&all, 0.648);
+    let cl_t = cases[0]["cl_trefftz"].as_f64().unwrap();
+    assert!((cl / cl_t - 1.0).abs() < 1e-12, "{cl} vs {cl_t}");
+}
+
+#[test]
+fn validate_plot_draws_model_against_experiment() {
+    let dir = tempfile::tempdir().unwrap();
+    let plot = dir.path().join("validate.svg");
+    let out = wigbench(&[
+        "aero",
+        "validate",
+        "--grid",
+        "4x8",
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    assert!(svg.starts_with("<svg"));
+    for label in [
+        "C_L: model vs experiment",
+        "C_D: model vs experiment",
+        "model = experiment",
+        "±8 % (C_L RMS target)",
+        "±15 % (C_D RMS target)",
+        "wigbench, Jung et al. 2008, no endplates",
+        "wigbench, Jung et al. 2008, endplates he/c 0.05",
+        "wigbench, UTM tunnel, model wing",
+        "thesis VLM",
+    ] {
+        assert!(svg.contains(label), "{label}");
+    }
+    // The table is still printed.
+    assert!(String::from_utf8_lossy(&out.stdout).contains("relative RMS error"));
 }

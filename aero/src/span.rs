@@ -20,6 +20,10 @@
 //! * `dy_m` is the strip's projected width at the trailing edge, so Σ ρ V Γ Δy over a surface is
 //!   its Trefftz-plane lift (a test checks this against `Coefficients::cl_trefftz`).
 //!
+//! A configuration with a tail lists the wing's strips, then the tail's (`surface` column of
+//! [`SpanRow`]); the Trefftz lift of the configuration is the sum over both. c_ref stays the
+//! wing's for the tail's strips (the coefficients share the wing's reference).
+//!
 //! Endplate strips are flagged: they are vertical, carry side force (their 2Γ/(Vc) is a local
 //! side-force coefficient on the tip chord) and have Δy = 0, so they add no lift.
 //!
@@ -130,6 +134,8 @@ pub struct SpanCase {
     pub h_over_c: Option<f64>,
     /// The wing's strips.
     pub strips: Vec<Strip>,
+    /// The tail's strips (empty without a tail).
+    pub tail: Vec<Strip>,
 }
 
 /// One row of the span-loading CSV (`wigbench aero --span-loading`).
@@ -139,6 +145,8 @@ pub struct SpanRow {
     pub alpha_deg: f64,
     /// Trailing-edge height over root chord (empty out of ground effect).
     pub h_over_c: Option<f64>,
+    /// "wing" or "tail".
+    pub surface: &'static str,
     /// Strip index.
     pub strip: usize,
     /// Force point y, m.
@@ -160,11 +168,14 @@ pub struct SpanRow {
 }
 
 impl SpanCase {
-    /// Flat rows for a table.
+    /// Flat rows for a table: the wing's strips, then the tail's.
     pub fn rows(&self) -> impl Iterator<Item = SpanRow> + '_ {
-        self.strips.iter().map(|s| SpanRow {
+        let wing = self.strips.iter().map(|s| ("wing", s));
+        let tail = self.tail.iter().map(|s| ("tail", s));
+        wing.chain(tail).map(|(surface, s)| SpanRow {
             alpha_deg: self.alpha_deg,
             h_over_c: self.h_over_c,
+            surface,
             strip: s.strip,
             y_m: s.y_m,
             z_m: s.z_m,
@@ -178,8 +189,26 @@ impl SpanCase {
     }
 }
 
-/// The wing's span loading for every α (degrees) at every height, image method, in the order
-/// of [`Aircraft::sweep`] (heights outer, α inner).
+fn case(
+    aircraft: &Aircraft,
+    lattice: &Lattice,
+    gamma: &[f64],
+    alpha_deg: f64,
+    h_over_c: Option<f64>,
+) -> Result<SpanCase, Error> {
+    Ok(SpanCase {
+        alpha_deg,
+        h_over_c,
+        strips: strips(aircraft, lattice, gamma, 0)?,
+        tail: match aircraft.tail {
+            Some(_) => strips(aircraft, lattice, gamma, 1)?,
+            None => Vec::new(),
+        },
+    })
+}
+
+/// The span loading (wing, and tail if any) for every α (degrees) at every height, image
+/// method, in the order of [`Aircraft::sweep`] (heights outer, α inner).
 pub fn sweep(
     aircraft: &Aircraft,
     alphas_deg: &[f64],
@@ -191,11 +220,7 @@ pub fn sweep(
             let solver = aircraft.solver(0.0, None)?;
             let deltas: Vec<f64> = alphas_deg.iter().map(|a| deg_to_rad(*a)).collect();
             for (g, &a) in solver.solve(&deltas).iter().zip(alphas_deg) {
-                out.push(SpanCase {
-                    alpha_deg: a,
-                    h_over_c: None,
-                    strips: strips(aircraft, &solver.lattice, g, 0)?,
-                });
+                out.push(case(aircraft, &solver.lattice, g, a, None)?);
             }
         } else {
             for &a in alphas_deg {
@@ -204,11 +229,7 @@ pub fn sweep(
                 let g = g
                     .first()
                     .ok_or_else(|| Error::Config("no solution".into()))?;
-                out.push(SpanCase {
-                    alpha_deg: a,
-                    h_over_c: h,
-                    strips: strips(aircraft, &solver.lattice, g, 0)?,
-                });
+                out.push(case(aircraft, &solver.lattice, g, a, h)?);
             }
         }
     }

@@ -395,6 +395,70 @@ impl Figure {
     }
 }
 
+/// Independent panels in a grid (row by row), each with its own axis ranges and caption, under
+/// one title: e.g. C_L, C_D and L/D against α side by side, or model-vs-experiment parity plots
+/// of two coefficients with different scales.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PanelGrid {
+    /// Title over all panels.
+    pub title: String,
+    /// Pixels (SVG user units).
+    pub size: (u32, u32),
+    /// Panels per row (at least 1).
+    pub columns: usize,
+    /// (caption, panel) in reading order.
+    pub panels: Vec<(String, Panel)>,
+}
+
+fn draw_grid<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, grid: &PanelGrid) -> DrawResult {
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let body = root
+        .titled(grid.title.as_str(), ("sans-serif", 22))
+        .map_err(|e| e.to_string())?;
+    let cols = grid.columns.max(1);
+    let rows = grid.panels.len().div_ceil(cols).max(1);
+    let areas = body.split_evenly((rows, cols));
+    for (area, (caption, panel)) in areas.iter().zip(&grid.panels) {
+        if let Some((x_range, _)) = panel.bounds() {
+            draw_panel(area, panel, Some(caption.as_str()), x_range)?;
+        }
+    }
+    root.present().map_err(|e| e.to_string())
+}
+
+impl PanelGrid {
+    /// Writes the panels as SVG or PNG (by extension of `path`); panels without finite points
+    /// are left blank, and a grid with none at all is [`PlotError::Empty`].
+    pub fn render(&self, path: &Path) -> Result<(), PlotError> {
+        register_font();
+        if self.panels.iter().all(|(_, p)| p.bounds().is_none()) {
+            return Err(PlotError::Empty {
+                path: path.to_path_buf(),
+            });
+        }
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        let draw_err = |message: String| PlotError::Draw {
+            path: path.to_path_buf(),
+            message,
+        };
+        match ext.as_deref() {
+            Some("svg") => draw_grid(SVGBackend::new(path, self.size).into_drawing_area(), self)
+                .map_err(draw_err),
+            Some("png") => draw_grid(
+                BitMapBackend::new(path, self.size).into_drawing_area(),
+                self,
+            )
+            .map_err(draw_err),
+            _ => Err(PlotError::Format {
+                path: path.to_path_buf(),
+            }),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -470,5 +534,38 @@ mod tests {
     #[test]
     fn embedded_font_parses() {
         assert!(plotters::style::register_font("wigbench-test", FontStyle::Normal, FONT).is_ok());
+    }
+    #[test]
+    fn panel_grid_renders_each_panel_with_its_caption() {
+        let dir = tempfile::tempdir().unwrap();
+        let svg = dir.path().join("g.svg");
+        let a = fig().main;
+        let mut b = fig().lower.unwrap();
+        b.series[0].label = "second series".into();
+        let grid = PanelGrid {
+            title: "grid title".into(),
+            size: (900, 400),
+            columns: 2,
+            panels: vec![("left caption".into(), a), ("right caption".into(), b)],
+        };
+        grid.render(&svg).unwrap();
+        let text = std::fs::read_to_string(&svg).unwrap();
+        for needle in [
+            "grid title",
+            "left caption",
+            "right caption",
+            "data",
+            "second series",
+        ] {
+            assert!(text.contains(needle), "{needle}");
+        }
+        let png = dir.path().join("g.png");
+        grid.render(&png).unwrap();
+        assert_eq!(&std::fs::read(&png).unwrap()[..4], b"\x89PNG");
+        let empty = PanelGrid {
+            panels: vec![("x".into(), Panel::default())],
+            ..grid
+        };
+        assert!(matches!(empty.render(&svg), Err(PlotError::Empty { .. })));
     }
 }

@@ -9,7 +9,9 @@ use anyhow::{Context, bail};
 use firmware_core::aero::loads::ForceSegments;
 
 use aero::config::{Planform, WingSection, parse_grid, parse_segments, parse_spacing};
-use aero::{Aircraft, Method};
+use aero::validate::Point;
+use aero::{Aircraft, CaseResult, Method};
+use wigbench::plot::{PALETTE, Panel, PanelGrid, Series, Style};
 use wigbench::vehicle::Vehicle;
 
 /// Flags of `wigbench aero`.
@@ -46,6 +48,10 @@ struct ValidateArgs {
     /// Print every point as JSON lines instead of the table.
     #[arg(long)]
     json: bool,
+    /// Draw model against experiment (C_L and C_D parity plots with the ±8 % / ±15 % lines),
+    /// .svg or .png.
+    #[arg(long)]
+    plot: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -68,6 +74,12 @@ struct RunArgs {
     /// Write the table as CSV.
     #[arg(long)]
     csv: Option<PathBuf>,
+    /// Write the wing's span loading of every case as CSV (image method, one row per strip).
+    #[arg(long)]
+    span_loading: Option<PathBuf>,
+    /// Draw C_L, C_D and L/D against alpha, one curve per h/c (.svg or .png).
+    #[arg(long)]
+    plot: Option<PathBuf>,
     /// One JSON object per case on stdout.
     #[arg(long)]
     json: bool,
@@ -202,6 +214,19 @@ fn sweep(a: RunArgs) -> anyhow::Result<()> {
         }
         w.flush()?;
     }
+    if let Some(p) = &a.span_loading {
+        let cases = aero::span::sweep(&ac, &alphas, &heights)?;
+        let mut w = csv::Writer::from_path(p).with_context(|| format!("{}", p.display()))?;
+        for c in &cases {
+            for r in c.rows() {
+                w.serialize(r)?;
+            }
+        }
+        w.flush().with_context(|| format!("{}", p.display()))?;
+    }
+    if let Some(p) = &a.plot {
+        sweep_figure(&rows, &heights, &a.method, &ac).render(p)?;
+    }
     if a.json {
         for r in &rows {
             writeln!(out, "{}", serde_json::to_string(r)?)?;
@@ -267,6 +292,9 @@ fn validate(v: ValidateArgs) -> anyhow::Result<()> {
     let grid = parse_grid(&v.grid)?;
     let segs: ForceSegments = parse_segments(&v.force_segments)?;
     let pts = aero::validate::run(&v.data, grid, segs, method(&v.method)?)?;
+    if let Some(p) = &v.plot {
+        validate_figure(&pts, &v.method, &v.grid).render(p)?;
+    }
     let mut out = std::io::stdout().lock();
     if v.json {
         for p in &pts {
@@ -326,4 +354,174 @@ fn validate(v: ValidateArgs) -> anyhow::Result<()> {
         writeln!(out, "{label:<36} {n:>4} {:>12.1} % {t:>16}", 100.0 * m)?;
     }
     Ok(())
+}
+
+/// One plotted quantity of a case.
+type Quantity = fn(&CaseResult) -> f64;
+/// Which validation points a series shows.
+type Pick = fn(&Point) -> bool;
+
+fn height_label(h: Option<f64>) -> String {
+    h.map_or("out of ground effect (h/c inf)".to_string(), |h| {
+        format!("h/c {h}")
+    })
+}
+
+/// C_L, C_D and L/D against α, one curve per height (line with markers at the cases).
+fn sweep_figure(
+    rows: &[CaseResult],
+    heights: &[Option<f64>],
+    method: &str,
+    ac: &Aircraft,
+) -> PanelGrid {
+    let quantities: [(&str, &str, Quantity); 3] = [
+        ("lift coefficient", "C_L [-]", |r| r.cl),
+        ("drag coefficient", "C_D = C_Di + C_D0 [-]", |r| r.cd),
+        ("lift-to-drag ratio", "L/D [-]", |r| r.l_over_d),
+    ];
+    let panels = quantities
+        .iter()
+        .enumerate()
+        .map(|(k, (caption, y_label, f))| {
+            let mut series = Vec::new();
+            for (i, &h) in heights.iter().enumerate() {
+                let pts: Vec<(f64, f64)> = rows
+                    .iter()
+                    .filter(|r| r.h_over_c == h)
+                    .map(|r| (r.alpha_deg, f(r)))
+                    .collect();
+                let colour = PALETTE[i % PALETTE.len()];
+                // The legend on the first panel only (the colours are shared).
+                let label = if k == 0 {
+                    height_label(h)
+                } else {
+                    String::new()
+                };
+                series.push(Series {
+                    label,
+                    points: pts.clone(),
+                    style: Style::Line(2),
+                    colour,
+                });
+                series.push(Series {
+                    label: String::new(),
+                    points: pts,
+                    style: Style::Markers(3),
+                    colour,
+                });
+            }
+            let panel = Panel {
+                x_label: "alpha [deg]".into(),
+                y_label: (*y_label).into(),
+                series,
+                ..Panel::default()
+            };
+            (format!("{caption} vs alpha"), panel)
+        })
+        .collect();
+    PanelGrid {
+        title: format!(
+            "wigbench aero ({method} method): S = {:.4} m2, c_ref = {:.4} m, AR {:.3}, Re {:.2e}",
+            ac.area(),
+            ac.chord(),
+            ac.wing.aspect_ratio(),
+            ac.reynolds
+        ),
+        size: (1500, 520),
+        columns: 3,
+        panels,
+    }
+}
+
+/// Parity plots (model against experiment) of C_L and C_D with the RMS targets as
+/// ±8 % and ±15 % lines, one marker series per data set, and the thesis's VLM beside them.
+fn validate_figure(pts: &[Point], method: &str, grid: &str) -> PanelGrid {
+    let groups: [(&str, Pick); 3] = [
+        ("Jung et al. 2008, no endplates", |p| {
+            p.source == "jung2008" && p.endplate_he_over_c == 0.0
+        }),
+        ("Jung et al. 2008, endplates he/c 0.05", |p| {
+            p.source == "jung2008" && p.endplate_he_over_c > 0.0
+        }),
+        ("UTM tunnel, model wing", |p| p.source != "jung2008"),
+    ];
+    let panels = [("CL", "C_L", 0.08_f64), ("CD", "C_D", 0.15_f64)]
+        .iter()
+        .map(|&(coef, name, band)| {
+            let mine: Vec<&Point> = pts.iter().filter(|p| p.coefficient == coef).collect();
+            let values = || {
+                mine.iter()
+                    .flat_map(|p| [p.experiment, p.model])
+                    .filter(|v| v.is_finite())
+            };
+            let top = values().fold(0.0_f64, f64::max) * 1.05;
+            let bottom = values().fold(top, f64::min) * 0.9;
+            let line = |k: f64| -> Vec<(f64, f64)> {
+                (0..=40)
+                    .map(|i| {
+                        let x = bottom + (top - bottom) * f64::from(i) / 40.0;
+                        (x, k * x)
+                    })
+                    .collect()
+            };
+            let pct = (band * 100.0).round();
+            let mut series = vec![
+                Series {
+                    label: "model = experiment".into(),
+                    points: line(1.0),
+                    style: Style::Line(1),
+                    colour: (0, 0, 0),
+                },
+                Series {
+                    label: format!("±{pct} % ({name} RMS target)"),
+                    points: line(1.0 + band),
+                    style: Style::Dashed(1),
+                    colour: (120, 120, 120),
+                },
+                Series {
+                    label: String::new(),
+                    points: line(1.0 - band),
+                    style: Style::Dashed(1),
+                    colour: (120, 120, 120),
+                },
+                Series {
+                    label: "thesis VLM".into(),
+                    points: mine
+                        .iter()
+                        .filter_map(|p| p.thesis_vlm.map(|t| (p.experiment, t)))
+                        .collect(),
+                    style: Style::Markers(2),
+                    colour: (170, 170, 170),
+                },
+            ];
+            for (i, (label, pick)) in groups.iter().enumerate() {
+                let points: Vec<(f64, f64)> = mine
+                    .iter()
+                    .filter(|p| pick(p))
+                    .map(|p| (p.experiment, p.model))
+                    .collect();
+                if !points.is_empty() {
+                    series.push(Series {
+                        label: format!("wigbench, {label}"),
+                        points,
+                        style: Style::Markers(4),
+                        colour: PALETTE[i % PALETTE.len()],
+                    });
+                }
+            }
+            let panel = Panel {
+                x_label: format!("experiment {name} [-]"),
+                y_label: format!("model {name} [-]"),
+                series,
+                ..Panel::default()
+            };
+            (format!("{name}: model vs experiment"), panel)
+        })
+        .collect();
+    PanelGrid {
+        title: format!("wigbench aero validate ({method} method, grid {grid})"),
+        size: (1300, 620),
+        columns: 2,
+        panels,
+    }
 }
