@@ -374,3 +374,71 @@ fn validate_plot_draws_model_against_experiment() {
     // The table is still printed.
     assert!(String::from_utf8_lossy(&out.stdout).contains("relative RMS error"));
 }
+
+/// The thesis vehicle with a `[wing.tail]` added at the end of its `[wing]` section.
+/// ASSUMPTION (test geometry, not thesis data beyond NACA 0012 and AR 5): span 0.6 m, chord
+/// 0.12 m (AR 5), root LE 1.2 m behind the wing's, 0.15 m above it.
+fn vehicle_with_tail(dir: &std::path::Path) -> std::path::PathBuf {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+    let text = std::fs::read_to_string(format!("{root}/logs/thesis-model/vehicle.toml")).unwrap();
+    let tail = "[wing.tail]\nnaca = \"0012\"\nspan_m = 0.6\nroot_chord_m = 0.12\n\
+                x_le_m = 1.2\nz_m = 0.15\n\n# ---- end [wing] ----";
+    assert!(!text.contains("[wing.tail]"));
+    let text = text.replace("# ---- end [wing] ----", tail);
+    let p = dir.join("vehicle.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn cm_alpha(out: &std::process::Output) -> f64 {
+    json_rows(out)
+        .iter()
+        .find_map(|v| v["derivatives"]["cm_alpha"].as_f64())
+        .unwrap()
+}
+
+#[test]
+fn a_tail_from_the_vehicle_file_is_solved_and_stiffens_pitch() {
+    let dir = tempfile::tempdir().unwrap();
+    let vehicle = vehicle_with_tail(dir.path());
+    let span = dir.path().join("span.csv");
+    let run = |v: &str, span: Option<&str>| {
+        let mut args = vec![
+            "aero",
+            "--vehicle",
+            v,
+            "--grid",
+            "4x12",
+            "--alpha",
+            "4",
+            "--h-over-c",
+            "inf",
+            "--json",
+            "--derivatives",
+        ];
+        if let Some(s) = span {
+            args.extend(["--span-loading", s]);
+        }
+        wigbench(&args)
+    };
+    let with = run(vehicle.to_str().unwrap(), Some(span.to_str().unwrap()));
+    let without = run("logs/thesis-model/vehicle.toml", None);
+    // An aft tail makes C_mα more negative (tail volume S_t l_t / (S c) = 0.16 here).
+    let (a, b) = (cm_alpha(&with), cm_alpha(&without));
+    assert!(a < b - 0.01, "with tail {a}, without {b}");
+    let cases = json_rows(&with);
+    let cl_t = cases[0]["cl_trefftz"].as_f64().unwrap();
+    assert_eq!(cases[0]["cy"], 0.0);
+    let rows = span_rows(&std::fs::read_to_string(&span).unwrap());
+    let tail: Vec<_> = rows.iter().filter(|r| r["surface"] == "tail").collect();
+    // Default tail grid 4x10 (aero::config): 10 strips of chord 0.12 m, no endplates.
+    assert_eq!(tail.len(), 10);
+    assert!(
+        tail.iter()
+            .all(|r| num(r, "chord_m") == 0.12 && r["endplate"] == "false")
+    );
+    // Wing and tail strips together carry the configuration's Trefftz lift (S = 0.648 m²).
+    let all: Vec<_> = rows.iter().collect();
+    let cl = strip_cl(&all, 0.648);
+    assert!((cl / cl_t - 1.0).abs() < 1e-12, "{cl} vs {cl_t}");
+}
