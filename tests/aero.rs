@@ -184,7 +184,7 @@ fn bad_input_is_a_clear_error() {
 }
 
 const SPAN_HEADER: &str = "alpha_deg,h_over_c,surface,strip,y_m,z_m,dy_m,chord_m,gamma_m2ps_per_mps,\
-cl_local,cl_c_over_cref,endplate";
+cl_local,cl_c_over_cref,cl_share_kj,cl_local_kj,endplate";
 
 /// Span-loading CSV rows: (alpha_deg, h_over_c or None, fields by column name).
 fn span_rows(text: &str) -> Vec<std::collections::HashMap<String, String>> {
@@ -267,6 +267,11 @@ fn span_loading_integrates_to_the_trefftz_lift_and_the_plot_is_written() {
             (cl - cl_t).abs() <= 1e-12 * cl_t.abs().max(1.0),
             "{cl} vs {c}"
         );
+        // The near-field shares sum to the near-field C_L of the same case (span.rs: up to
+        // 1e-7 relative from round-off between mirrored force points).
+        let cl_n = c["cl"].as_f64().unwrap();
+        let kj: f64 = mine.iter().map(|r| num(r, "cl_share_kj")).sum();
+        assert!((kj - cl_n).abs() <= 1e-7 * cl_n.abs(), "{kj} vs {c}");
         for r in &mine {
             assert_eq!(
                 (r["endplate"].as_str(), r["surface"].as_str()),
@@ -330,6 +335,13 @@ fn span_loading_of_the_vehicle_flags_the_endplates() {
     assert!(
         ends.iter()
             .all(|r| num(r, "dy_m") == 0.0 && num(r, "y_m").abs() == 0.45)
+    );
+    // No local near-field lift coefficient on the vertical endplates; a number elsewhere.
+    assert!(ends.iter().all(|r| r["cl_local_kj"].is_empty()));
+    assert!(
+        wing.iter()
+            .filter(|r| r["endplate"] == "false")
+            .all(|r| num(r, "cl_local_kj") > 0.0)
     );
     // S = 0.9 m × 0.8 m × (1 + 0.8)/2 = 0.648 m²; every strip (wing and tail, if the file has
     // one) together carries the configuration's Trefftz lift.

@@ -18,7 +18,15 @@
 //!   c_l = 2 Γ / (V c) and the loading c·c_l / c_ref = 2 Γ / (V c_ref) with c_ref the wing's mean
 //!   aerodynamic chord (the coefficient reference of [`crate::Aircraft`]);
 //! * `dy_m` is the strip's projected width at the trailing edge, so Σ ρ V Γ Δy over a surface is
-//!   its Trefftz-plane lift (a test checks this against `Coefficients::cl_trefftz`).
+//!   its Trefftz-plane lift (a test checks this against `Coefficients::cl_trefftz`);
+//! * the near-field loading: `cl_share_kj` is the strip's Kutta–Joukowski lift (its bound
+//!   segments in the total local velocity, as the printed near-field `cl`; a chordwise leg
+//!   between two strips counts half to each) over ½ ρ V² S, so the shares of all strips sum to
+//!   `cl`, and `cl_local_kj` the same lift over ½ ρ V² c Δy. Out of ground effect it matches
+//!   2Γ/(Vc) within a fraction of a per cent; in ground effect the image of the bound vortex
+//!   slows the flow at the wing, so the near-field section lift is lower (−7.5 % at the root of
+//!   an AR 2 plate at h/c 0.1) and the Γ-based loading sums to the Trefftz lift, which is then
+//!   above the near-field lift (by 12 % at h/c 0.1).
 //!
 //! A configuration with a tail lists the wing's strips, then the tail's (`surface` column of
 //! [`SpanRow`]); the Trefftz lift of the configuration is the sum over both. c_ref stays the
@@ -32,9 +40,13 @@
 //! angle; otherwise one pitched lattice per α and height). Errors come back as [`Error`]; nothing
 //! here panics on input.
 
+use firmware_core::aero::AeroError;
+use firmware_core::aero::lattice::{self, BoundSegment, NodeR};
+use firmware_core::aero::loads::{self, ForceSegments};
 use firmware_core::units::deg_to_rad;
+use rayon::prelude::*;
 
-use crate::{Aircraft, Error, Lattice};
+use crate::{Aircraft, Error, Solver};
 
 /// One spanwise strip of a solved surface.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -55,18 +67,26 @@ pub struct Strip {
     pub cl_local: f64,
     /// Loading c·c_l / c_ref = 2Γ/(V c_ref).
     pub cl_c_over_cref: f64,
+    /// The strip's share of the configuration's near-field C_L: its Kutta–Joukowski lift
+    /// over ½ ρ V² S (the shares of all strips of all surfaces sum to the printed `cl`).
+    pub cl_share_kj: f64,
+    /// Near-field local lift coefficient l / (½ ρ V² c Δy) (None on endplates).
+    pub cl_local_kj: Option<f64>,
     /// True on an endplate strip.
     pub endplate: bool,
 }
 
-/// Strips of surface `surface` (0: the wing, 1: the tail if any) of `lattice` built for
-/// `aircraft`, with ring strengths `gamma` (every ring, as [`crate::Solver::solve`] returns).
+/// Strips of surface `surface` (0: the wing, 1: the tail if any) of `solver`'s lattice built
+/// for `aircraft`, with ring strengths `gamma` (every ring, as [`Solver::solve`] returns) for
+/// the unit freestream at angle `delta` (rad above ground-frame x).
 pub fn strips(
     aircraft: &Aircraft,
-    lattice: &Lattice,
+    solver: &Solver,
     gamma: &[f64],
+    delta: f64,
     surface: usize,
 ) -> Result<Vec<Strip>, Error> {
+    let lattice = &solver.lattice;
     let spec = match surface {
         0 => aircraft.wing,
         1 => match &aircraft.tail {
@@ -82,17 +102,19 @@ pub fn strips(
         .get(surface)
         .ok_or_else(|| Error::Config(format!("span loading: lattice has no surface {surface}")))?;
     let l = s.layout;
-    if gamma.len() < s.offset + l.rings() || s.nodes.len() < l.nodes() {
+    if gamma.len() < lattice.unknowns || s.nodes.len() < l.nodes() {
         return Err(Error::Config(format!(
             "span loading: {} ring strengths for {} rings",
             gamma.len(),
-            s.offset + l.rings()
+            lattice.unknowns
         )));
     }
+    let lift = strip_lift(aircraft, solver, gamma, delta, surface)?;
     let half = 0.5 * spec.span;
     let c_ref = aircraft.chord();
+    let q_s = 0.5 * aircraft.area();
     let mut out = Vec::with_capacity(l.n_strips);
-    for j in 0..l.n_strips {
+    for (j, &lj) in lift.iter().enumerate() {
         let last = l.ring(l.nc - 1, j);
         let g = gamma[s.offset + last];
         let w = s.panels[last].w;
@@ -101,19 +123,92 @@ pub fn strips(
         let p = a.lerp(b, w);
         let u = ((p.y - spec.root_le.y).abs() / half).min(1.0);
         let chord = spec.root_chord * (1.0 - (1.0 - spec.taper) * u);
+        let endplate = j < l.endplate || j >= l.n_strips - l.endplate;
+        let dy = b.y - a.y;
         out.push(Strip {
             strip: j,
             y_m: p.y,
             z_m: p.z,
-            dy_m: b.y - a.y,
+            dy_m: dy,
             chord_m: chord,
             gamma_m2ps_per_mps: g,
             cl_local: 2.0 * g / chord,
             cl_c_over_cref: 2.0 * g / c_ref,
-            endplate: j < l.endplate || j >= l.n_strips - l.endplate,
+            cl_share_kj: lj / q_s,
+            cl_local_kj: (!endplate && dy > 0.0).then(|| lj / (0.5 * chord * dy)),
+            endplate,
         });
     }
     Ok(out)
+}
+
+/// Near-field (Kutta–Joukowski) lift of every strip of one surface, per ρ = 1, V = 1: the
+/// force on each force-carrying bound segment in the total local velocity (freestream plus
+/// everything the lattice and its image induce, as [`crate::near_field`]), resolved normal to
+/// the freestream; a spanwise segment belongs to its strip, a chordwise leg on the line
+/// between two strips is shared half and half (wholly to the strip at an outer edge).
+fn strip_lift(
+    aircraft: &Aircraft,
+    solver: &Solver,
+    gamma: &[f64],
+    delta: f64,
+    surface: usize,
+) -> Result<Vec<f64>, Error> {
+    let views = solver.lattice.views();
+    let s = &views[surface];
+    let l = s.layout;
+    let g = &gamma[s.offset..s.offset + l.rings()];
+    let chordwise = aircraft.force_segments == ForceSegments::All;
+    let mut segs = Vec::new();
+    lattice::bound_segments(s, g, chordwise, |b| {
+        if b.gamma != 0.0 {
+            segs.push(b);
+        }
+    });
+    // The node line a chordwise leg lies on: k = strip or strip + 1 (exact midpoint match).
+    let line_of = |b: &BoundSegment| -> usize {
+        let on = |k: usize| {
+            k <= l.n_strips
+                && (0..l.nc)
+                    .any(|i| s.nodes[l.node(i, k)].lerp(s.nodes[l.node(i + 1, k)], 0.5) == b.mid)
+        };
+        if on(b.strip + 1) && !on(b.strip) {
+            b.strip + 1
+        } else {
+            b.strip
+        }
+    };
+    let max_nodes = views.iter().map(|v| v.layout.nodes()).max().unwrap_or(0);
+    let vinf = loads::freestream(delta);
+    let field = solver.field;
+    let parts: Vec<(BoundSegment, f64)> = segs
+        .par_iter()
+        .map_init(
+            || vec![NodeR::default(); max_nodes],
+            |scratch, b| {
+                let v = lattice::induced_velocity(&views, gamma, b.mid, &field, scratch)?;
+                let (lift, _, _) = loads::wind_axes(loads::kj_force(b, vinf + v), delta);
+                Ok::<_, AeroError>((*b, lift))
+            },
+        )
+        .collect::<Result<_, _>>()?;
+    let mut lift = vec![0.0; l.n_strips];
+    for (b, f) in parts {
+        if b.spanwise {
+            lift[b.strip] += f;
+            continue;
+        }
+        let k = line_of(&b);
+        match (k.checked_sub(1), k < l.n_strips) {
+            (Some(left), true) => {
+                lift[left] += 0.5 * f;
+                lift[k] += 0.5 * f;
+            }
+            (Some(left), false) => lift[left] += f,
+            (None, _) => lift[k] += f,
+        }
+    }
+    Ok(lift)
 }
 
 /// Lift coefficient of a set of strips on reference area `area` (m²): Σ 2 Γ Δy / (V S).
@@ -163,6 +258,10 @@ pub struct SpanRow {
     pub cl_local: f64,
     /// c·c_l / c_ref.
     pub cl_c_over_cref: f64,
+    /// Share of the near-field C_L.
+    pub cl_share_kj: f64,
+    /// Near-field local lift coefficient (empty on endplates).
+    pub cl_local_kj: Option<f64>,
     /// Endplate strip.
     pub endplate: bool,
 }
@@ -184,6 +283,8 @@ impl SpanCase {
             gamma_m2ps_per_mps: s.gamma_m2ps_per_mps,
             cl_local: s.cl_local,
             cl_c_over_cref: s.cl_c_over_cref,
+            cl_share_kj: s.cl_share_kj,
+            cl_local_kj: s.cl_local_kj,
             endplate: s.endplate,
         })
     }
@@ -191,17 +292,17 @@ impl SpanCase {
 
 fn case(
     aircraft: &Aircraft,
-    lattice: &Lattice,
+    solver: &Solver,
     gamma: &[f64],
-    alpha_deg: f64,
-    h_over_c: Option<f64>,
+    delta: f64,
+    (alpha_deg, h_over_c): (f64, Option<f64>),
 ) -> Result<SpanCase, Error> {
     Ok(SpanCase {
         alpha_deg,
         h_over_c,
-        strips: strips(aircraft, lattice, gamma, 0)?,
+        strips: strips(aircraft, solver, gamma, delta, 0)?,
         tail: match aircraft.tail {
-            Some(_) => strips(aircraft, lattice, gamma, 1)?,
+            Some(_) => strips(aircraft, solver, gamma, delta, 1)?,
             None => Vec::new(),
         },
     })
@@ -219,8 +320,8 @@ pub fn sweep(
         if h.is_none() && aircraft.oge_frozen_wake {
             let solver = aircraft.solver(0.0, None)?;
             let deltas: Vec<f64> = alphas_deg.iter().map(|a| deg_to_rad(*a)).collect();
-            for (g, &a) in solver.solve(&deltas).iter().zip(alphas_deg) {
-                out.push(case(aircraft, &solver.lattice, g, a, None)?);
+            for ((g, &d), &a) in solver.solve(&deltas).iter().zip(&deltas).zip(alphas_deg) {
+                out.push(case(aircraft, &solver, g, d, (a, None))?);
             }
         } else {
             for &a in alphas_deg {
@@ -229,7 +330,7 @@ pub fn sweep(
                 let g = g
                     .first()
                     .ok_or_else(|| Error::Config("no solution".into()))?;
-                out.push(case(aircraft, &solver.lattice, g, a, h)?);
+                out.push(case(aircraft, &solver, g, 0.0, (a, h))?);
             }
         }
     }
@@ -335,6 +436,13 @@ mod tests {
                     (cl - c.cl_trefftz).abs() < 1e-12 * c.cl_trefftz.abs().max(1.0),
                     "{cl} vs {c:?}"
                 );
+                // The near-field shares sum to the near-field C_L (Kutta–Joukowski on the same
+                // segments in the same local velocity as `near_field`). Measured: identical
+                // (0.0) against the full solve; against the port-half sum of the symmetric
+                // solve 5e-9 relative (the model wing, h/c 0.1): near-singular kernel terms
+                // (core 1e-6 c) amplify round-off between mirrored force points.
+                let kj: f64 = s.strips.iter().map(|t| t.cl_share_kj).sum();
+                assert!((kj - c.cl).abs() <= 1e-7 * c.cl.abs(), "{kj} vs {c:?}");
                 // Endplate strips: flagged, vertical (no lift), the first and last ones.
                 let ne = s.strips.iter().filter(|t| t.endplate).count();
                 assert_eq!(
@@ -353,6 +461,9 @@ mod tests {
                     let (a, b) = (s.strips[j], s.strips[n - 1 - j]);
                     assert!((a.gamma_m2ps_per_mps - b.gamma_m2ps_per_mps).abs() < 1e-12);
                     assert!((a.y_m + b.y_m).abs() < 1e-12 && (a.z_m - b.z_m).abs() < 1e-12);
+                    // Near field: up to 1.4e-7 relative measured (same round-off amplification).
+                    let d = (a.cl_share_kj - b.cl_share_kj).abs();
+                    assert!(d <= 1e-6 * a.cl_share_kj.abs().max(1e-3), "{a:?} {b:?}");
                 }
             }
         }
@@ -392,7 +503,10 @@ mod tests {
                 .all(|s| s.z_m > 0.1 - 1e-12)
         );
         // Bad surface index: an error value.
-        assert!(strips(&ac, &ac.solver(0.0, None).unwrap().lattice, &[0.0; 3], 1).is_err());
+        let solver = ac.solver(0.0, None).unwrap();
+        assert!(strips(&ac, &solver, &[0.0; 3], 0.0, 0).is_err());
+        let g = solver.solve(&[0.0]);
+        assert!(strips(&ac, &solver, &g[0], 0.0, 1).is_err());
     }
 
     #[test]
@@ -446,5 +560,12 @@ mod tests {
         let mid = ac.grid.spanwise / 2;
         let r = cases[3].strips[mid].gamma_m2ps_per_mps / cases[0].strips[mid].gamma_m2ps_per_mps;
         assert!(r > 1.5, "{r}");
+        // Out of ground effect the near-field section lift is the Kutta–Joukowski ρVΓ at the
+        // root (measured −0.2 %); at h/c 0.1 the image of the bound vortex slows the flow at
+        // the wing, so ρ(V + u)Γ is below ρVΓ (measured −7.5 % at the root strip).
+        let ratio = |c: &SpanCase| c.strips[mid].cl_local_kj.unwrap() / c.strips[mid].cl_local;
+        let (oge, ge) = (ratio(&cases[0]), ratio(&cases[3]));
+        assert!((oge - 1.0).abs() < 0.005, "{oge}");
+        assert!(ge < 0.95, "{ge}");
     }
 }

@@ -186,6 +186,9 @@ fn wing_and_tail_are_side_force_free_and_carry_the_trefftz_lift() {
                 (cl - c.cl_trefftz).abs() < 1e-12 * c.cl_trefftz.abs().max(1.0),
                 "{cl} vs {c:?}"
             );
+            // The near-field shares of wing and tail strips sum to the near-field C_L.
+            let kj: f64 = all.iter().map(|t| t.cl_share_kj).sum();
+            assert!((kj - c.cl).abs() <= 1e-7 * c.cl.abs(), "{kj} vs {c:?}");
             let n = s.tail.len();
             assert_eq!(n, 12);
             for j in 0..n {
