@@ -230,6 +230,7 @@ fn json_rows(out: &std::process::Output) -> Vec<serde_json::Value> {
 fn span_loading_integrates_to_the_trefftz_lift_and_the_plot_is_written() {
     let dir = tempfile::tempdir().unwrap();
     let (span, plot) = (dir.path().join("span.csv"), dir.path().join("cl.svg"));
+    let span_plot = dir.path().join("span.svg");
     // AR 2 flat plate, chord 1 m: span 2 m, S = 2 m².
     let out = wigbench(&[
         "aero",
@@ -246,6 +247,8 @@ fn span_loading_integrates_to_the_trefftz_lift_and_the_plot_is_written() {
         span.to_str().unwrap(),
         "--plot",
         plot.to_str().unwrap(),
+        "--span-plot",
+        span_plot.to_str().unwrap(),
     ]);
     let cases = json_rows(&out);
     assert_eq!(cases.len(), 6);
@@ -301,6 +304,19 @@ fn span_loading_integrates_to_the_trefftz_lift_and_the_plot_is_written() {
         "lift-to-drag ratio vs alpha",
         "C_L [-]",
         "L/D [-]",
+    ] {
+        assert!(svg.contains(label), "{label}");
+    }
+    let svg = std::fs::read_to_string(&span_plot).unwrap();
+    for label in [
+        "span loading",
+        "h/c 0.1",
+        "out of ground effect (h/c inf)",
+        "alpha 0 deg",
+        "alpha 4 deg",
+        "alpha 8 deg",
+        "2y/b [-]",
+        "c c_l / c_ref [-]",
     ] {
         assert!(svg.contains(label), "{label}");
     }

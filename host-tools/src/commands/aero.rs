@@ -1,6 +1,11 @@
 //! `wigbench aero`: vortex-lattice lift, drag and moment of the wing in ground effect, and
 //! `wigbench aero validate` against the shipped experiments. Flag parsing and reporting only;
-//! the solver is the `aero` crate over `firmware_core::aero`.
+//! the solver is the `aero` crate over `firmware_core::aero`, the span loading
+//! `aero::span`, the figures `wigbench::plot::PanelGrid` (embedded font).
+//!
+//! Outputs: `--csv` (one row per case), `--span-loading` (one row per strip and case, the
+//! columns of `aero::span::SpanRow`), `--plot` (C_L, C_D, L/D against α, one curve per h/c),
+//! `validate --plot` (C_L and C_D parity plots with the ±8 % / ±15 % lines of issue 5).
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -80,6 +85,10 @@ struct RunArgs {
     /// Draw C_L, C_D and L/D against alpha, one curve per h/c (.svg or .png).
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// Draw the wing's span loading c·c_l/c_ref against 2y/b, one panel per h/c, one curve
+    /// per alpha (image method; .svg or .png).
+    #[arg(long)]
+    span_plot: Option<PathBuf>,
     /// One JSON object per case on stdout.
     #[arg(long)]
     json: bool,
@@ -214,15 +223,25 @@ fn sweep(a: RunArgs) -> anyhow::Result<()> {
         }
         w.flush()?;
     }
-    if let Some(p) = &a.span_loading {
-        let cases = aero::span::sweep(&ac, &alphas, &heights)?;
-        let mut w = csv::Writer::from_path(p).with_context(|| format!("{}", p.display()))?;
-        for c in &cases {
-            for r in c.rows() {
-                w.serialize(r)?;
-            }
+    if a.span_loading.is_some() || a.span_plot.is_some() {
+        if m == Method::Thesis {
+            eprintln!(
+                "note: the span loading is from the image method (the thesis method has none)"
+            );
         }
-        w.flush().with_context(|| format!("{}", p.display()))?;
+        let cases = aero::span::sweep(&ac, &alphas, &heights)?;
+        if let Some(p) = &a.span_loading {
+            let mut w = csv::Writer::from_path(p).with_context(|| format!("{}", p.display()))?;
+            for c in &cases {
+                for r in c.rows() {
+                    w.serialize(r)?;
+                }
+            }
+            w.flush().with_context(|| format!("{}", p.display()))?;
+        }
+        if let Some(p) = &a.span_plot {
+            span_figure(&cases, &heights, &alphas, &ac).render(p)?;
+        }
     }
     if let Some(p) = &a.plot {
         sweep_figure(&rows, &heights, &a.method, &ac).render(p)?;
@@ -522,6 +541,61 @@ fn validate_figure(pts: &[Point], method: &str, grid: &str) -> PanelGrid {
         title: format!("wigbench aero validate ({method} method, grid {grid})"),
         size: (1300, 620),
         columns: 2,
+        panels,
+    }
+}
+
+/// The wing's loading c·c_l/c_ref (2Γ/(V c_ref)) against 2y/b, one panel per height, one curve
+/// per α; endplate strips left out (they carry side force).
+fn span_figure(
+    cases: &[aero::span::SpanCase],
+    heights: &[Option<f64>],
+    alphas: &[f64],
+    ac: &Aircraft,
+) -> PanelGrid {
+    let half = 0.5 * ac.wing.span;
+    let panels = heights
+        .iter()
+        .map(|&h| {
+            let series = alphas
+                .iter()
+                .enumerate()
+                .filter_map(|(i, &al)| {
+                    let c = cases
+                        .iter()
+                        .find(|c| c.h_over_c == h && c.alpha_deg == al)?;
+                    Some(Series {
+                        label: format!("alpha {al} deg"),
+                        points: c
+                            .strips
+                            .iter()
+                            .filter(|s| !s.endplate)
+                            .map(|s| (s.y_m / half, s.cl_c_over_cref))
+                            .collect(),
+                        style: Style::Line(2),
+                        colour: PALETTE[i % PALETTE.len()],
+                    })
+                })
+                .collect();
+            let panel = Panel {
+                x_label: "2y/b [-]".into(),
+                y_label: "c c_l / c_ref [-]".into(),
+                series,
+                zero_line: true,
+                ..Panel::default()
+            };
+            (height_label(h), panel)
+        })
+        .collect::<Vec<_>>();
+    let rows = panels.len().div_ceil(3).max(1) as u32;
+    PanelGrid {
+        title: format!(
+            "wigbench aero span loading (image method): b = {:.3} m, c_ref = {:.4} m",
+            ac.wing.span,
+            ac.chord()
+        ),
+        size: (1500, 40 + 460 * rows),
+        columns: 3,
         panels,
     }
 }
