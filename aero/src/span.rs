@@ -41,7 +41,7 @@
 //! here panics on input.
 
 use firmware_core::aero::AeroError;
-use firmware_core::aero::lattice::{self, BoundSegment, NodeR};
+use firmware_core::aero::lattice::{self, BoundSegment};
 use firmware_core::aero::loads::{self, ForceSegments};
 use firmware_core::units::deg_to_rad;
 use rayon::prelude::*;
@@ -75,6 +75,9 @@ pub struct Strip {
     /// True on an endplate strip.
     pub endplate: bool,
 }
+
+/// Scratch values per lattice node the core's `induced_velocity` may need (at most 4).
+const SCRATCH_PER_NODE_MAX: usize = 4;
 
 /// Strips of surface `surface` (0: the wing, 1: the tail if any) of `solver`'s lattice built
 /// for `aircraft`, with ring strengths `gamma` (every ring, as [`Solver::solve`] returns) for
@@ -181,12 +184,20 @@ fn strip_lift(
     let max_nodes = views.iter().map(|v| v.layout.nodes()).max().unwrap_or(0);
     let vinf = loads::freestream(delta);
     let field = solver.field;
+    // Scratch of the core's per-node kind (its element type is inferred from
+    // `induced_velocity`), sized for up to 4 values per node.
     let parts: Vec<(BoundSegment, f64)> = segs
         .par_iter()
         .map_init(
-            || vec![NodeR::default(); max_nodes],
+            || vec![Default::default(); SCRATCH_PER_NODE_MAX * max_nodes],
             |scratch, b| {
-                let v = lattice::induced_velocity(&views, gamma, b.mid, &field, scratch)?;
+                let v = lattice::induced_velocity(
+                    &views,
+                    gamma,
+                    b.mid,
+                    &field,
+                    scratch.as_mut_slice(),
+                )?;
                 let (lift, _, _) = loads::wind_axes(loads::kj_force(b, vinf + v), delta);
                 Ok::<_, AeroError>((*b, lift))
             },
