@@ -25,8 +25,8 @@
 //!   `cl`, and `cl_local_kj` the same lift over ½ ρ V² c Δy. Out of ground effect it matches
 //!   2Γ/(Vc) within a fraction of a per cent; in ground effect the image of the bound vortex
 //!   slows the flow at the wing, so the near-field section lift is lower (−7.5 % at the root of
-//!   an AR 2 plate at h/c 0.1) and the Γ-based loading sums to the Trefftz lift, which is then
-//!   above the near-field lift (by 12 % at h/c 0.1).
+//!   an AR 2 plate at h/c 0.1, α 4°) and the Γ-based loading sums to the Trefftz lift, which is
+//!   then above the near-field lift (the near-field C_L is 12 % below it there).
 //!
 //! A configuration with a tail lists the wing's strips, then the tail's (`surface` column of
 //! [`SpanRow`]); the Trefftz lift of the configuration is the sum over both. c_ref stays the
