@@ -440,7 +440,7 @@ fn sweep_figure(
         .collect();
     PanelGrid {
         title: format!(
-            "wigbench aero ({method} method): S = {:.4} m2, c_ref = {:.4} m, AR {:.3}, Re {:.2e}",
+            "wigbench aero ({method} method): S = {:.4} m², c_ref = {:.4} m, AR {:.3}, Re {:.2e}",
             ac.area(),
             ac.chord(),
             ac.wing.aspect_ratio(),
