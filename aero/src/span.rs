@@ -43,6 +43,7 @@
 use firmware_core::aero::AeroError;
 use firmware_core::aero::lattice::{self, BoundSegment};
 use firmware_core::aero::loads::{self, ForceSegments};
+use firmware_core::aero::thickness;
 use firmware_core::units::deg_to_rad;
 use rayon::prelude::*;
 
@@ -75,9 +76,6 @@ pub struct Strip {
     /// True on an endplate strip.
     pub endplate: bool,
 }
-
-/// Scratch values per lattice node the core's `induced_velocity` may need (at most 4).
-const SCRATCH_PER_NODE_MAX: usize = 4;
 
 /// Strips of surface `surface` (0: the wing, 1: the tail if any) of `solver`'s lattice built
 /// for `aircraft`, with ring strengths `gamma` (every ring, as [`Solver::solve`] returns) for
@@ -184,12 +182,11 @@ fn strip_lift(
     let max_nodes = views.iter().map(|v| v.layout.nodes()).max().unwrap_or(0);
     let vinf = loads::freestream(delta);
     let field = solver.field;
-    // Scratch of the core's per-node kind (its element type is inferred from
-    // `induced_velocity`), sized for up to 4 values per node.
+    // Scratch for the core's `induced_velocity`; the thickness images as in `near_field`.
     let parts: Vec<(BoundSegment, f64)> = segs
         .par_iter()
         .map_init(
-            || vec![Default::default(); SCRATCH_PER_NODE_MAX * max_nodes],
+            || vec![0.0; lattice::SCRATCH_PER_NODE * max_nodes],
             |scratch, b| {
                 let v = lattice::induced_velocity(
                     &views,
@@ -197,7 +194,7 @@ fn strip_lift(
                     b.mid,
                     &field,
                     scratch.as_mut_slice(),
-                )?;
+                )? + thickness::image_velocity(solver.sources(), b.mid);
                 let (lift, _, _) = loads::wind_axes(loads::kj_force(b, vinf + v), delta);
                 Ok::<_, AeroError>((*b, lift))
             },
