@@ -13,15 +13,15 @@
 //!
 //! Where the model misses and why (`wigbench aero validate --json`, grid 8x16, image method
 //! with thickness images; mean signed error of C_L per α over the 15 Jung cases of each kind):
-//! without endplates +7 % at 0°, −1 % at 2°, −5 % at 4°, −9 % at 6°, −14 % at 8°; with
-//! endplates −5 %, −7 %, −12 %, −15 %, −21 %. The measured lift grows with α much faster than
+//! without endplates +8 % at 0°, −1 % at 2°, −5 % at 4°, −9 % at 6°, −14 % at 8°; with
+//! endplates −4 %, −7 %, −12 %, −15 %, −21 % ([`bias_by_alpha`], printed by the CLI). The measured lift grows with α much faster than
 //! attached-flow potential theory allows (e.g. AR 2, h/c 0.3: 3.8 per rad measured between 0°
 //! and 8° against 2.5 per rad, the converged flat-plate value out of ground effect, and the
 //! lattice's 2.5 in ground effect), which is the signature of the non-linear side-edge vortex
 //! lift of low-aspect-ratio wings (Lamar, NASA TR R-428, 1974) and of the endplates sealing
 //! better than a thin vertical lattice whose lower edge leaks without separation; neither is in
-//! an inviscid attached-flow lattice. C_D is within ±11 % per α on average; its largest misses
-//! are AR 2, h/c 0.1 (26.7 % RMS), where the measured C_D at α = 0 (0.021) is below the
+//! an inviscid attached-flow lattice. C_D is within ±10 % per α on average; its largest miss
+//! is AR 2, h/c 0.1 (25 % RMS), where the measured C_D at α = 0 (0.021) is below the
 //! skin-friction estimate plus the lattice's induced drag.
 //!
 //! ASSUMPTION (not in the shipped references): the tests' Reynolds numbers. Both are taken as
@@ -364,6 +364,45 @@ pub fn summary(points: &[Point]) -> Vec<(String, usize, f64, f64)> {
                     .filter_map(|p| p.thesis_vlm.map(|v| (v, p.experiment))),
             );
             (label, sel.len(), m, th)
+        })
+        .collect()
+}
+
+/// Where the model misses: mean signed relative error (model − experiment)/experiment of the
+/// Jung et al. points of `coefficient`, per angle, without and with endplates:
+/// `(alpha_deg, n, bias without endplates, n, bias with endplates)`.
+pub fn bias_by_alpha(points: &[Point], coefficient: &str) -> Vec<(f64, usize, f64, usize, f64)> {
+    let mut alphas: Vec<f64> = points
+        .iter()
+        .filter(|p| p.source == "jung2008" && p.coefficient == coefficient)
+        .map(|p| p.alpha_deg)
+        .collect();
+    alphas.sort_by(f64::total_cmp);
+    alphas.dedup();
+    let mean = |a: f64, ep: bool| {
+        let e: Vec<f64> = points
+            .iter()
+            .filter(|p| {
+                p.source == "jung2008"
+                    && p.coefficient == coefficient
+                    && p.alpha_deg == a
+                    && (p.endplate_he_over_c > 0.0) == ep
+            })
+            .map(|p| (p.model - p.experiment) / p.experiment)
+            .collect();
+        let m = if e.is_empty() {
+            f64::NAN
+        } else {
+            e.iter().sum::<f64>() / e.len() as f64
+        };
+        (e.len(), m)
+    };
+    alphas
+        .into_iter()
+        .map(|a| {
+            let (n0, b0) = mean(a, false);
+            let (n1, b1) = mean(a, true);
+            (a, n0, b0, n1, b1)
         })
         .collect()
 }

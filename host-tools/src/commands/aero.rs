@@ -372,6 +372,25 @@ fn validate(v: ValidateArgs) -> anyhow::Result<()> {
         };
         writeln!(out, "{label:<36} {n:>4} {:>12.1} % {t:>16}", 100.0 * m)?;
     }
+    for coef in ["CL", "CD"] {
+        writeln!(
+            out,
+            "\nmean signed error of jung2008 {coef} per alpha (model - experiment)/experiment"
+        )?;
+        writeln!(
+            out,
+            "{:>9} {:>16} {:>16}",
+            "alpha_deg", "no endplate", "endplate"
+        )?;
+        for (a, n0, b0, n1, b1) in aero::validate::bias_by_alpha(&pts, coef) {
+            writeln!(
+                out,
+                "{a:>9} {:>+13.1} % ({n0}) {:>+10.1} % ({n1})",
+                100.0 * b0,
+                100.0 * b1
+            )?;
+        }
+    }
     Ok(())
 }
 
