@@ -129,6 +129,21 @@ impl Aircraft {
         }
         let t0 = std::time::Instant::now();
         let lat = Lattice::build(&self.parts(), &self.attitude(alpha, h_over_c))?;
+        if let Some(h) = h_over_c {
+            let low = lat
+                .surfaces
+                .iter()
+                .flat_map(|s| s.nodes.iter())
+                .map(|p| p.z)
+                .fold(f64::INFINITY, f64::min);
+            if low <= 0.0 {
+                return Err(Error::Config(format!(
+                    "at alpha {:.2} deg, h/c {h}: part of the lattice (endplate or tail) is {:.4} m below the ground plane; raise h/c or lower the angle",
+                    alpha.to_degrees(),
+                    -low
+                )));
+            }
+        }
         let mut s = Solver::new(lat, self.field(h_over_c.is_some()), self.lu, self.symmetric)?;
         s.thickness = self.thickness;
         s.timings.assembly += t0.elapsed() - s.timings.assembly - s.timings.factorisation;

@@ -227,6 +227,15 @@ fn thickness_gives_venturi_suction_near_the_ground_and_nothing_far_away() {
 }
 
 #[test]
+fn a_lattice_below_the_ground_is_an_error() {
+    // Endplates 0.05 c deep at a trailing-edge height of 0.03 c reach below the ground.
+    let ac = aero::validate::jung_wing(1.0, 0.05, (4, 8), ForceSegments::All).unwrap();
+    let e = ac.sweep(&[0.0], &[Some(0.03)], Method::Image).unwrap_err();
+    assert!(e.to_string().contains("below the ground plane"), "{e}");
+    assert!(ac.sweep(&[0.0], &[Some(0.1)], Method::Image).is_ok());
+}
+
+#[test]
 fn height_derivative_is_negative_near_the_ground() {
     let ac = plate(1.25, (6, 12));
     let d = ac.derivatives(4.0, Some(0.1)).unwrap();
