@@ -366,32 +366,44 @@ fn draw_figure<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure) -
 impl Figure {
     /// Writes the figure as SVG or PNG (by extension of `path`).
     pub fn render(&self, path: &Path) -> Result<(), PlotError> {
-        register_font();
-        if self.main.bounds().is_none() {
-            return Err(PlotError::Empty {
-                path: path.to_path_buf(),
-            });
-        }
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase);
-        let draw_err = |message: String| PlotError::Draw {
+        write_plot(
+            path,
+            self.size,
+            self.main.bounds().is_none(),
+            |r| draw_figure(r, self),
+            |r| draw_figure(r, self),
+        )
+    }
+}
+
+/// Register the font, refuse an empty plot, and draw to SVG or PNG by the extension of `path`.
+fn write_plot<'p>(
+    path: &'p Path,
+    size: (u32, u32),
+    empty: bool,
+    svg: impl FnOnce(DrawingArea<SVGBackend<'p>, Shift>) -> Result<(), String>,
+    png: impl FnOnce(DrawingArea<BitMapBackend<'p>, Shift>) -> Result<(), String>,
+) -> Result<(), PlotError> {
+    register_font();
+    if empty {
+        return Err(PlotError::Empty {
             path: path.to_path_buf(),
-            message,
-        };
-        match ext.as_deref() {
-            Some("svg") => draw_figure(SVGBackend::new(path, self.size).into_drawing_area(), self)
-                .map_err(draw_err),
-            Some("png") => draw_figure(
-                BitMapBackend::new(path, self.size).into_drawing_area(),
-                self,
-            )
-            .map_err(draw_err),
-            _ => Err(PlotError::Format {
-                path: path.to_path_buf(),
-            }),
-        }
+        });
+    }
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let draw_err = |message: String| PlotError::Draw {
+        path: path.to_path_buf(),
+        message,
+    };
+    match ext.as_deref() {
+        Some("svg") => svg(SVGBackend::new(path, size).into_drawing_area()).map_err(draw_err),
+        Some("png") => png(BitMapBackend::new(path, size).into_drawing_area()).map_err(draw_err),
+        _ => Err(PlotError::Format {
+            path: path.to_path_buf(),
+        }),
     }
 }
 
@@ -430,32 +442,13 @@ impl PanelGrid {
     /// Writes the panels as SVG or PNG (by extension of `path`); panels without finite points
     /// are left blank, and a grid with none at all is [`PlotError::Empty`].
     pub fn render(&self, path: &Path) -> Result<(), PlotError> {
-        register_font();
-        if self.panels.iter().all(|(_, p)| p.bounds().is_none()) {
-            return Err(PlotError::Empty {
-                path: path.to_path_buf(),
-            });
-        }
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase);
-        let draw_err = |message: String| PlotError::Draw {
-            path: path.to_path_buf(),
-            message,
-        };
-        match ext.as_deref() {
-            Some("svg") => draw_grid(SVGBackend::new(path, self.size).into_drawing_area(), self)
-                .map_err(draw_err),
-            Some("png") => draw_grid(
-                BitMapBackend::new(path, self.size).into_drawing_area(),
-                self,
-            )
-            .map_err(draw_err),
-            _ => Err(PlotError::Format {
-                path: path.to_path_buf(),
-            }),
-        }
+        write_plot(
+            path,
+            self.size,
+            self.panels.iter().all(|(_, p)| p.bounds().is_none()),
+            |r| draw_grid(r, self),
+            |r| draw_grid(r, self),
+        )
     }
 }
 
