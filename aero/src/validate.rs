@@ -14,7 +14,7 @@
 //! Where the model misses and why (`wigbench aero validate --json`, grid 8x16, image method
 //! with thickness images; mean signed error of C_L per α over the 15 Jung cases of each kind):
 //! without endplates +8 % at 0°, −1 % at 2°, −5 % at 4°, −9 % at 6°, −14 % at 8°; with
-//! endplates −4 %, −7 %, −12 %, −15 %, −21 % ([`bias_by_alpha`], printed by the CLI). The measured lift grows with α much faster than
+//! endplates −1 %, −4 %, −9 %, −13 %, −19 % ([`bias_by_alpha`], printed by the CLI). The measured lift grows with α much faster than
 //! attached-flow potential theory allows (e.g. AR 2, h/c 0.3: 3.8 per rad measured between 0°
 //! and 8° against 2.5 per rad, the converged flat-plate value out of ground effect, and the
 //! lattice's 2.5 in ground effect), which is the signature of the non-linear side-edge vortex

@@ -276,8 +276,9 @@ fn thesis_method_applies_its_sigma_factors() {
 #[test]
 fn validation_against_jung_and_utm() {
     // Issue-5 targets: C_L relative RMS < 8 % and C_D < 15 % over the 60 Jung et al. points of
-    // each coefficient. Achieved at 8x16: C_L 12.5 % (NOT MET), C_D 14.1 % (met; 14.9 % at
-    // 16x32); the thin lattice without thickness images: 13.3 % / 16.0 %.
+    // each coefficient. Achieved at 8x16: C_L 11.6 % (NOT MET), C_D 14.3 % (met; 11.4 % and
+    // 15.1 % at 16x32); the thin lattice with camber-following endplate edges and no thickness
+    // images gave 13.3 % / 16.0 %.
     // The thesis's VLM, same measure: 13.8 % and 24.4 % (16.4 %/33.0 % without and 10.6 %/10.2 %
     // with endplates, as it reports). The asserts pin what is achieved.
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../testdata/thesis");
@@ -287,7 +288,7 @@ fn validation_against_jung_and_utm() {
     let cl = get("jung2008 CL all");
     let cd = get("jung2008 CD all");
     assert_eq!((cl.1, cd.1), (60, 60));
-    assert!(cl.2 < 0.13, "{cl:?}");
+    assert!(cl.2 < 0.12, "{cl:?}");
     assert!(cd.2 < 0.15, "{cd:?}");
     // The thesis VLM column reproduces the thesis's own error figures (16 %/33 % without
     // endplates, 11 %/10 % with).

@@ -4,8 +4,12 @@
 //! * **body**: x aft from the reference point, y to starboard, z up. A surface is given by its
 //!   root leading edge, span, root chord, taper, leading-edge sweep, NACA 4-digit mean line and a
 //!   list of spanwise panels, each with its share of the semispan and its dihedral (the model
-//!   wing: inner half flat, outer half 13°). Endplates hang vertically (body −z) below the tips,
-//!   with the tip's mean line as their top edge.
+//!   wing: inner half flat, outer half 13°). Endplates hang vertically (body −z) below the tips:
+//!   flat plates with the tip's mean line as their top edge and a straight lower edge parallel
+//!   to the tip chord, `endplate_height` below it (so he is the endplate depth below the chord
+//!   line, and the gap to the ground at the trailing edge is h − he). An earlier lower edge that
+//!   followed the camber line left a mid-chord gap larger by the camber (6 % c for NACA 6409)
+//!   and under-predicted the Jung et al. endplate lift by 2 % more RMS.
 //! * **ground** (the frame the solver works in): x along the freestream, z up, the ground the
 //!   plane z = 0 (parallel to the freestream). The body is pitched nose-up by `pitch` about
 //!   `pivot` and placed so that the pivot is at height `height` above the ground.
@@ -285,6 +289,10 @@ pub(crate) struct Station {
     pub(crate) le: Vec3,
     pub(crate) chord: f64,
     up: Vec3,
+    /// Share of the mean-line camber at this station: 1 on the wing, falling linearly to 0 at
+    /// the lower edge of an endplate (a flat plate with a straight lower edge parallel to the
+    /// tip chord, `endplate_height` below it).
+    camber_share: f64,
 }
 
 pub(crate) struct Builder<'a> {
@@ -364,6 +372,7 @@ impl Builder<'_> {
             le: spec.root_le + Vec3::new(u * half * libm::tan(spec.sweep_le), sign * u * half, z),
             chord,
             up: up.unit(),
+            camber_share: 1.0,
         }
     }
 
@@ -376,6 +385,7 @@ impl Builder<'_> {
             let eta = 1.0 - k as f64 / ne as f64;
             Station {
                 le: tip.le - Vec3::new(0.0, 0.0, eta * h),
+                camber_share: 1.0 - eta,
                 ..tip
             }
         } else if k <= ne + ns {
@@ -385,6 +395,7 @@ impl Builder<'_> {
             let eta = (k - ne - ns) as f64 / ne as f64;
             Station {
                 le: tip.le - Vec3::new(0.0, 0.0, eta * h),
+                camber_share: 1.0 - eta,
                 ..tip
             }
         }
@@ -425,11 +436,12 @@ impl Builder<'_> {
     pub(crate) fn point(&self, st: &Station, xi: f64) -> Vec3 {
         st.le
             + Vec3::new(xi * st.chord, 0.0, 0.0)
-            + st.up * (st.chord * self.spec.section.camber(xi))
+            + st.up * (st.chord * st.camber_share * self.spec.section.camber(xi))
     }
 
     fn tangent(&self, st: &Station, xi: f64) -> Vec3 {
-        Vec3::new(st.chord, 0.0, 0.0) + st.up * (st.chord * self.spec.section.slope(xi))
+        Vec3::new(st.chord, 0.0, 0.0)
+            + st.up * (st.chord * st.camber_share * self.spec.section.slope(xi))
     }
 }
 
