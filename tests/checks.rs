@@ -187,3 +187,66 @@ fn frozen_rpm_and_over_temperature_raise_at_the_right_samples() {
     assert!(!has(at(&lines, frozen - 1e-3), "rpm_frozen"));
     assert!(!has(at(&lines, hot - 1e-3), "over_temperature"));
 }
+
+#[test]
+fn a_gps_input_with_checksum_errors_does_not_raise_the_esc_checksum_flag() {
+    // Two clean ESCs (KISS, 32 ms) and a GPS on channel 0 at 10 Hz whose every second RMC
+    // sentence has a wrong checksum (50 % > max_checksum_rate 5 %). The checksum-rate check
+    // is about ESC links: a GPS input's channel is not a motor, so nothing may be raised.
+    let dir = tempfile::tempdir().unwrap();
+    let secs = 60.0;
+    let period = 0.032;
+    let n = (secs / period) as usize;
+    let esc = |off: f64| -> Vec<(f64, u16, u8)> {
+        (0..n)
+            .map(|k| (off + k as f64 * period, 300 + (k % 50) as u16, 40))
+            .collect()
+    };
+    kiss_capture(&dir.path().join("esc0.csv"), &esc(0.0));
+    kiss_capture(&dir.path().join("esc1.csv"), &esc(0.010));
+    let mut text = String::from(synth::CSV_HEADER);
+    text.push('\n');
+    let byte_s = 10.0 / 115_200.0;
+    for k in 0..(secs * 10.0) as usize {
+        let t = 0.005 + 0.1 * k as f64;
+        let fix = GpsFix {
+            utc_s: 43_200.0 + 0.1 * k as f64,
+            lat_deg: 1.5,
+            lon_deg: 103.6,
+            speed_kn: 10.0,
+            course_deg: 90.0,
+            date_ddmmyy: 120_611,
+        };
+        let mut s = Vec::new();
+        Frames.nmea(&fix, &mut s).unwrap();
+        if k % 2 == 1 {
+            // "*HH\r\n": corrupt the checksum's last hex digit.
+            let i = s.len() - 3;
+            s[i] = if s[i] == b'0' { b'1' } else { b'0' };
+        }
+        for (i, b) in s.iter().enumerate() {
+            text.push_str(&format!("{:.7},0x{b:02X},,\n", t + i as f64 * byte_s));
+        }
+    }
+    std::fs::write(dir.path().join("gps.csv"), text).unwrap();
+    let checks = dir.path().join("checks.csv");
+    let vehicle = thesis_vehicle();
+    let p = |n: &str| dir.path().join(n).display().to_string();
+    let out = wigbench(&[
+        "replay",
+        &format!("kiss:0={}", p("esc0.csv")),
+        &format!("kiss:1={}", p("esc1.csv")),
+        &format!("nmea:0={}", p("gps.csv")),
+        "--vehicle",
+        vehicle.to_str().unwrap(),
+        "--checks",
+        checks.to_str().unwrap(),
+    ]);
+    let lines = read_checks(&checks);
+    assert!(!lines.is_empty(), "{out}");
+    assert!(
+        first_active(&lines, "checksum_rate").is_none(),
+        "checksum_rate raised by the GPS input: {out}\n{}",
+        std::fs::read_to_string(&checks).unwrap()
+    );
+}

@@ -502,7 +502,10 @@ pub fn replay_checked(
         samples += 1;
         if let Some(c) = checks.as_deref_mut() {
             let mut r = sinks.check(c.on_sample(&sample));
-            if merger.inputs[input].merged % 256 == 0 {
+            // Checksum-rate check: ESC inputs only (a GPS input's channel is not a motor).
+            if merger.inputs[input].merged % 256 == 0
+                && merger.inputs[input].report().protocol != Protocol::Nmea
+            {
                 let stats = merger.inputs[input].report().stats;
                 let t = sample.time_s.unwrap_or(0.0);
                 r = r.and(sinks.check(c.on_stats(t, config.inputs[input].channel, &stats)));
@@ -545,7 +548,11 @@ pub fn replay_checked(
         // Final framer counters of every input, at the last time seen.
         let t = c.last_time_s();
         for (i, input) in merger.inputs.iter().enumerate() {
-            let t = c.on_stats(t, config.inputs[i].channel, &input.report().stats);
+            let rep = input.report();
+            if rep.protocol == Protocol::Nmea {
+                continue;
+            }
+            let t = c.on_stats(t, config.inputs[i].channel, &rep.stats);
             if let Err(e) = sinks.check(t) {
                 err.get_or_insert(e);
             }
