@@ -4,7 +4,8 @@
 //! dense LU (`firmware_core::aero::solve`) on the same matrix in the same run.
 //!
 //! Run: `cargo bench -p aero --bench solve` (a plain `harness = false` binary: the numbers are
-//! wall-clock medians of a few repetitions; the machine load is printed with them).
+//! wall-clock median and minimum of five repetitions; the machine load is printed with them;
+//! on this VM repeated runs vary by up to 1.7x, so compare the ratios printed in one run).
 
 use std::time::{Duration, Instant};
 
@@ -29,7 +30,7 @@ fn main() -> Result<(), aero::Error> {
     let reps: usize = std::env::var("AERO_BENCH_REPS")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(3);
+        .unwrap_or(5);
     let mut ac = Planform {
         aspect_ratio: 1.25,
         chord: 1.0,
@@ -63,8 +64,14 @@ fn main() -> Result<(), aero::Error> {
     }
     let (t, cl) = split[split.len() / 2];
     println!(
-        "end to end (one case in ground effect): median {:.3} s over {reps}  [CL {cl:.5}]",
-        median(total.clone()).as_secs_f64()
+        "end to end (one case in ground effect): median {:.3} s, min {:.3} s over {reps}  [CL {cl:.5}]",
+        median(total.clone()).as_secs_f64(),
+        total
+            .iter()
+            .min()
+            .copied()
+            .unwrap_or_default()
+            .as_secs_f64()
     );
     println!(
         "  split: lattice+assembly {:.3} s, LU {:.3} s, solve {:.4} s, loads {:.3} s",

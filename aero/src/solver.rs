@@ -217,8 +217,10 @@ impl Solver {
 }
 
 /// Near-field loads of a solved lattice in parallel (same per-segment formula as the core's
-/// `near_field`), the local velocity including the ground images of the thickness sources
-/// ([`Solver::sources`]). With mirror symmetry, only the port half's force points are evaluated and weighted
+/// `near_field`). The thickness sources act through the ring strengths only (linear thin-wing
+/// theory, [`firmware_core::aero::thickness`]): their velocity is not in the Kutta–Joukowski
+/// force, whose product with it is second order and, without the matching Lagally force on
+/// the sources, would give a spurious drag or thrust. With mirror symmetry, only the port half's force points are evaluated and weighted
 /// ([`Symmetry::weight`]); the side force and the rolling and yawing moments are then zero
 /// (the reference point must lie on the plane y = 0).
 pub fn near_field(
@@ -228,7 +230,7 @@ pub fn near_field(
     which: ForceSegments,
     reference: Vec3,
 ) -> Result<Forces, Error> {
-    let (lat, field, sources) = (&solver.lattice, &solver.field, solver.sources());
+    let (lat, field) = (&solver.lattice, &solver.field);
     let sym = solver.symmetry.as_ref();
     let views = lat.views();
     let tol = 1e-9
@@ -259,8 +261,7 @@ pub fn near_field(
             |scratch, chunk| {
                 let mut acc = Forces::default();
                 for (b, w) in chunk {
-                    let v = induced_velocity_simd(arch, &views, gamma, b.mid, field, scratch)?
-                        + image_velocity_simd(arch, sources, b.mid);
+                    let v = induced_velocity_simd(arch, &views, gamma, b.mid, field, scratch)?;
                     let mut one = Forces::default();
                     loads::add_segment(&mut one, b, vinf + v, reference);
                     acc.force += one.force * *w;

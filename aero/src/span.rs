@@ -43,7 +43,6 @@
 use firmware_core::aero::AeroError;
 use firmware_core::aero::lattice::{self, BoundSegment};
 use firmware_core::aero::loads::{self, ForceSegments};
-use firmware_core::aero::thickness;
 use firmware_core::units::deg_to_rad;
 use rayon::prelude::*;
 
@@ -182,7 +181,7 @@ fn strip_lift(
     let max_nodes = views.iter().map(|v| v.layout.nodes()).max().unwrap_or(0);
     let vinf = loads::freestream(delta);
     let field = solver.field;
-    // Scratch for the core's `induced_velocity`; the thickness images as in `near_field`.
+    // Scratch for the core's `induced_velocity` (thickness acts through Γ, as in `near_field`).
     let parts: Vec<(BoundSegment, f64)> = segs
         .par_iter()
         .map_init(
@@ -194,7 +193,7 @@ fn strip_lift(
                     b.mid,
                     &field,
                     scratch.as_mut_slice(),
-                )? + thickness::image_velocity(solver.sources(), b.mid);
+                )?;
                 let (lift, _, _) = loads::wind_axes(loads::kj_force(b, vinf + v), delta);
                 Ok::<_, AeroError>((*b, lift))
             },

@@ -13,16 +13,17 @@
 //!
 //! Where the model misses and why (`wigbench aero validate --json`, grid 8x16, image method
 //! with thickness images; mean signed error of C_L per α over the 15 Jung cases of each kind):
-//! without endplates +8 % at 0°, −1 % at 2°, −5 % at 4°, −9 % at 6°, −14 % at 8°; with
-//! endplates −1 %, −4 %, −9 %, −13 %, −19 % ([`bias_by_alpha`], printed by the CLI). The measured lift grows with α much faster than
+//! without endplates +5 % at 0°, −3 % at 2°, −6 % at 4°, −10 % at 6°, −15 % at 8°; with
+//! endplates −4 %, −6 %, −11 %, −14 %, −20 % ([`bias_by_alpha`], printed by the CLI). The measured lift grows with α much faster than
 //! attached-flow potential theory allows (e.g. AR 2, h/c 0.3: 3.8 per rad measured between 0°
 //! and 8° against 2.5 per rad, the converged flat-plate value out of ground effect, and the
 //! lattice's 2.5 in ground effect), which is the signature of the non-linear side-edge vortex
 //! lift of low-aspect-ratio wings (Lamar, NASA TR R-428, 1974) and of the endplates sealing
 //! better than a thin vertical lattice whose lower edge leaks without separation; neither is in
-//! an inviscid attached-flow lattice. C_D is within ±10 % per α on average; its largest miss
-//! is AR 2, h/c 0.1 (25 % RMS), where the measured C_D at α = 0 (0.021) is below the
-//! skin-friction estimate plus the lattice's induced drag.
+//! an inviscid attached-flow lattice. C_D is within ±12 % per α on average (low at 0° and 8°,
+//! −11 % to −12 %); its largest misses are AR 1, h/c 0.1 and 0.3 (17 % and 14 % RMS), where
+//! the measured C_D at α = 0 (0.034-0.036) is well above the skin-friction estimate plus the
+//! lattice's induced drag, while for AR 2 the same quantity is measured at 0.021-0.025.
 //!
 //! ASSUMPTION (not in the shipped references): the tests' Reynolds numbers. Both are taken as
 //! 2.5 × 10⁵ on the chord (a 0.15–0.3 m chord at 15–25 m/s); profile drag is the only thing that

@@ -227,6 +227,26 @@ fn thickness_gives_venturi_suction_near_the_ground_and_nothing_far_away() {
 }
 
 #[test]
+fn near_field_and_trefftz_induced_drag_agree_in_ground_effect() {
+    // Issue 5: near-field and Trefftz C_Di must agree (1 %), here for the thick cambered
+    // section (NACA 6409, thickness images on), in and out of ground effect. Measured: within
+    // 0.02 % in ground effect. NOT MET with endplates (he/c 0.05): the near field is 2 % below
+    // the Trefftz plane out of ground effect and 5 % below at h/c 0.1, independent of the grid
+    // (10x20 and 20x40), so a modelling matter at the wing–endplate corner; pinned below.
+    let ac = aero::validate::jung_wing(1.25, 0.0, (10, 20), ForceSegments::All).unwrap();
+    for h in [Some(0.1), Some(0.3), None] {
+        let r = one(&ac, 4.0, h);
+        assert!((r.cdi / r.cdi_trefftz - 1.0).abs() < 0.01, "h {h:?}: {r:?}");
+    }
+    let ep = aero::validate::jung_wing(1.25, 0.05, (10, 20), ForceSegments::All).unwrap();
+    for (h, lo, hi) in [(Some(0.1), 0.93, 0.97), (None, 0.97, 0.99)] {
+        let r = one(&ep, 4.0, h);
+        let q = r.cdi / r.cdi_trefftz;
+        assert!(q > lo && q < hi, "endplates h {h:?}: {q} {r:?}");
+    }
+}
+
+#[test]
 fn a_lattice_below_the_ground_is_an_error() {
     // Endplates 0.05 c deep at a trailing-edge height of 0.03 c reach below the ground.
     let ac = aero::validate::jung_wing(1.0, 0.05, (4, 8), ForceSegments::All).unwrap();
@@ -276,8 +296,8 @@ fn thesis_method_applies_its_sigma_factors() {
 #[test]
 fn validation_against_jung_and_utm() {
     // Issue-5 targets: C_L relative RMS < 8 % and C_D < 15 % over the 60 Jung et al. points of
-    // each coefficient. Achieved at 8x16: C_L 11.6 % (NOT MET), C_D 14.3 % (met; 11.4 % and
-    // 15.1 % at 16x32); the thin lattice with camber-following endplate edges and no thickness
+    // each coefficient. Achieved at 8x16: C_L 12.3 % (NOT MET), C_D 12.5 % (met); 12.2 % and
+    // 12.4 % at 16x32. The thin lattice with camber-following endplate edges and no thickness
     // images gave 13.3 % / 16.0 %.
     // The thesis's VLM, same measure: 13.8 % and 24.4 % (16.4 %/33.0 % without and 10.6 %/10.2 %
     // with endplates, as it reports). The asserts pin what is achieved.
@@ -288,8 +308,8 @@ fn validation_against_jung_and_utm() {
     let cl = get("jung2008 CL all");
     let cd = get("jung2008 CD all");
     assert_eq!((cl.1, cd.1), (60, 60));
-    assert!(cl.2 < 0.12, "{cl:?}");
-    assert!(cd.2 < 0.15, "{cd:?}");
+    assert!(cl.2 < 0.13, "{cl:?}");
+    assert!(cd.2 < 0.13, "{cd:?}");
     // The thesis VLM column reproduces the thesis's own error figures (16 %/33 % without
     // endplates, 11 %/10 % with).
     let t = |l: &str| get(l).3;

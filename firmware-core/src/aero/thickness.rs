@@ -10,6 +10,10 @@
 //! thick sections in ground effect that lowers the lift at small angles and clearances (seen in
 //! tunnel tests of symmetric sections, e.g. Ahmed & Sharma, *Exp. Thermal Fluid Sci.* 29, 2005).
 //! The real sheet's own normal-wash on the mean surface is neglected (zero for a planar wing).
+//! Linear thin-wing theory: the sources enter the boundary condition (so they change the ring
+//! strengths, hence lift, moment and induced drag alike in the near field and the Trefftz
+//! plane), not the force on the bound vortices; that product is second order and, without the
+//! Lagally force on the sources themselves, would show as a spurious drag or thrust.
 //!
 //! Discretisation: each lattice ring (i, j) of a wing strip (not the endplates, taken as thin
 //! plates) carries [`SUB`] point sources on its chordwise mid-line, each the source content of
