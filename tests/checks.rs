@@ -10,7 +10,6 @@ use common::{
     wigbench,
 };
 use firmware_core::checks::TABLE_LEN;
-use firmware_core::wire::nmea::{NmeaDate, NmeaRmc};
 use wigbench::replay::synth::{self, CoreFrames, FrameSource, GpsFix, KissFields, SynthConfig};
 
 /// KISS frames from the firmware-core emit, NMEA RMC from the firmware-core emit.
@@ -21,28 +20,8 @@ impl FrameSource for Frames {
         CoreFrames.kiss(f, out)
     }
     fn nmea(&self, fix: &GpsFix, out: &mut Vec<u8>) -> Result<(), String> {
-        let d = fix.date_ddmmyy;
-        let rmc = NmeaRmc {
-            talker: *b"GP",
-            time_s: Some(fix.utc_s),
-            valid: true,
-            latitude_deg: Some(fix.lat_deg),
-            longitude_deg: Some(fix.lon_deg),
-            speed_knots: Some(fix.speed_kn),
-            course_deg: Some(fix.course_deg),
-            date: Some(NmeaDate {
-                day: (d / 10_000) as u8,
-                month: (d / 100 % 100) as u8,
-                year2: (d % 100) as u8,
-            }),
-            magvar_deg: None,
-            mode: Some(b'A'),
-            nav_status: None,
-        };
-        let mut buf = [0u8; 128];
-        let n = rmc.emit(&mut buf).map_err(|e| e.to_string())?;
-        out.extend_from_slice(&buf[..n]);
-        Ok(())
+        // RMC only, without the VTG sentence CoreFrames adds.
+        fix.emit_rmc(out)
     }
 }
 

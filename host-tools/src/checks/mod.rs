@@ -24,6 +24,13 @@ pub use runner::{CheckRunner, Transition, flags_between};
 pub use tables::{BuiltTables, build_tables, reason_names};
 
 use crate::vehicle::VehicleError;
+use firmware_core::sample::Protocol;
+
+/// True for inputs whose link errors count in the ESC checksum-rate check (ESC telemetry and
+/// loggers); false for GPS inputs, whose channel is not a motor.
+pub fn is_motor_link(p: Protocol) -> bool {
+    p != Protocol::Nmea
+}
 
 /// Errors building the checks of a vehicle.
 #[derive(Debug, thiserror::Error)]

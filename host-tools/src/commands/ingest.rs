@@ -212,7 +212,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         None => Calibration::thesis_line(),
     };
     // The motors the checks watch: the vehicle's, else every ESC input's channel.
-    let esc = |s: &&PortSpec| s.protocol != Protocol::Nmea;
+    let esc = |s: &&PortSpec| wigbench::checks::is_motor_link(s.protocol);
     let channels: Vec<u8> = match &vehicle {
         Some(v) if !v.motors.is_empty() => v.motors.iter().map(|m| m.channel).collect(),
         _ => specs.iter().filter(esc).map(|s| s.channel).collect(),

@@ -502,13 +502,13 @@ pub fn replay_checked(
         samples += 1;
         if let Some(c) = checks.as_deref_mut() {
             let mut r = sinks.check(c.on_sample(&sample));
-            // Checksum-rate check: ESC inputs only (a GPS input's channel is not a motor).
-            if merger.inputs[input].merged % 256 == 0
-                && merger.inputs[input].report().protocol != Protocol::Nmea
-            {
-                let stats = merger.inputs[input].report().stats;
+            // Checksum-rate check: motor links only (a GPS input's channel is not a motor).
+            if merger.inputs[input].merged % 256 == 0 {
+                let rep = merger.inputs[input].report();
                 let t = sample.time_s.unwrap_or(0.0);
-                r = r.and(sinks.check(c.on_stats(t, config.inputs[input].channel, &stats)));
+                if crate::checks::is_motor_link(rep.protocol) {
+                    r = r.and(sinks.check(c.on_stats(t, config.inputs[input].channel, &rep.stats)));
+                }
             }
             if let Err(e) = r {
                 first_error = Some(e);
@@ -549,7 +549,7 @@ pub fn replay_checked(
         let t = c.last_time_s();
         for (i, input) in merger.inputs.iter().enumerate() {
             let rep = input.report();
-            if rep.protocol == Protocol::Nmea {
+            if !crate::checks::is_motor_link(rep.protocol) {
                 continue;
             }
             let t = c.on_stats(t, config.inputs[i].channel, &rep.stats);

@@ -394,25 +394,8 @@ impl FrameSource for CoreFrames {
 
     fn nmea(&self, fix: &GpsFix, out: &mut Vec<u8>) -> Result<(), String> {
         use firmware_core::units;
-        use firmware_core::wire::nmea::{NmeaDate, NmeaRmc, NmeaVtg};
-        let d = fix.date_ddmmyy;
-        let rmc = NmeaRmc {
-            talker: *b"GP",
-            time_s: Some(fix.utc_s),
-            valid: true,
-            latitude_deg: Some(fix.lat_deg),
-            longitude_deg: Some(fix.lon_deg),
-            speed_knots: Some(fix.speed_kn),
-            course_deg: Some(fix.course_deg),
-            date: Some(NmeaDate {
-                day: (d / 10_000) as u8,
-                month: (d / 100 % 100) as u8,
-                year2: (d % 100) as u8,
-            }),
-            magvar_deg: None,
-            mode: Some(b'A'),
-            nav_status: None,
-        };
+        use firmware_core::wire::nmea::NmeaVtg;
+        fix.emit_rmc(out)?;
         let vtg = NmeaVtg {
             talker: *b"GP",
             course_true_deg: Some(fix.course_deg),
@@ -422,9 +405,36 @@ impl FrameSource for CoreFrames {
             mode: Some(b'A'),
         };
         let mut buf = [0u8; 128];
-        let n = rmc.emit(&mut buf).map_err(|e| e.to_string())?;
-        out.extend_from_slice(&buf[..n]);
         let n = vtg.emit(&mut buf).map_err(|e| e.to_string())?;
+        out.extend_from_slice(&buf[..n]);
+        Ok(())
+    }
+}
+
+impl GpsFix {
+    /// Append this fix as one `$GPRMC` sentence (firmware-core's RMC emit).
+    pub fn emit_rmc(&self, out: &mut Vec<u8>) -> Result<(), String> {
+        use firmware_core::wire::nmea::{NmeaDate, NmeaRmc};
+        let d = self.date_ddmmyy;
+        let rmc = NmeaRmc {
+            talker: *b"GP",
+            time_s: Some(self.utc_s),
+            valid: true,
+            latitude_deg: Some(self.lat_deg),
+            longitude_deg: Some(self.lon_deg),
+            speed_knots: Some(self.speed_kn),
+            course_deg: Some(self.course_deg),
+            date: Some(NmeaDate {
+                day: (d / 10_000) as u8,
+                month: (d / 100 % 100) as u8,
+                year2: (d % 100) as u8,
+            }),
+            magvar_deg: None,
+            mode: Some(b'A'),
+            nav_status: None,
+        };
+        let mut buf = [0u8; 128];
+        let n = rmc.emit(&mut buf).map_err(|e| e.to_string())?;
         out.extend_from_slice(&buf[..n]);
         Ok(())
     }
